@@ -1,0 +1,32 @@
+"""The exception hierarchy of oceanreach.
+
+Every error a user can cause derives from :class:`PlanningError`, and its message names the
+field, the offending value and what would be valid.
+"""
+
+from __future__ import annotations
+
+__all__ = ["FlowError", "InvalidInput", "PlanningError", "UnreachableGoal"]
+
+
+class PlanningError(Exception):
+    """Base class of every error oceanreach raises on purpose."""
+
+
+class InvalidInput(PlanningError, ValueError):
+    """An argument is out of its valid range (a speed <= 0, a start on land, ...)."""
+
+
+class FlowError(PlanningError, ValueError):
+    """A flow cannot be evaluated where or when it is needed (NaN, outside its span)."""
+
+
+class UnreachableGoal(PlanningError):
+    """A goal was not reached by the front before ``t_max``.
+
+    ``result`` holds the forward solve as far as it went (its arrival-time field), or None.
+    """
+
+    def __init__(self, message: str, *, result=None) -> None:
+        super().__init__(message)
+        self.result = result

@@ -1,0 +1,61 @@
+"""The one interface every flow implements.
+
+A flow gives the current ``V(x, t) = (u, v)`` at arrays of points and a time, a bound on its
+speed (for the CFL time step), and says how it varies in time, so that the level-set solver
+can sample it on the grid as seldom as accuracy allows:
+
+* ``steady``: one snapshot serves the whole solve;
+* ``time_knots(t0, t1)``: times between which the flow is *linear* in time (a gridded forecast
+  interpolated linearly between its records); sampling there and interpolating is exact;
+* ``time_scale``: the shortest time scale of a smooth unsteady flow; the solver samples it on a
+  lattice fine enough for cubic interpolation in time to meet its tolerance;
+* none of these: the flow is sampled afresh at every step (at ``t + dt/2``, Eq. A.2).
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+
+import numpy as np
+
+__all__ = ["Flow"]
+
+
+class Flow(ABC):
+    """Abstract current field ``V(x, y, t) -> (u, v)``."""
+
+    #: True when the flow does not depend on time.
+    steady: bool = False
+    #: Shortest time scale of a smooth unsteady flow (same unit as t), or None.
+    time_scale: float | None = None
+
+    @abstractmethod
+    def velocity(self, x, y, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """Velocity components at points ``(x, y)`` (broadcastable arrays) and time ``t``.
+
+        Returns two float arrays of the broadcast shape of ``x`` and ``y``.
+        """
+
+    def max_speed(self, t0: float, t1: float) -> float | None:
+        """An upper bound of ``|V|`` over the domain for ``t0 <= t <= t1``, or None if unknown."""
+        return None
+
+    def time_knots(self, t0: float, t1: float) -> np.ndarray | None:
+        """Times in ``[t0, t1]`` (plus one on each side when they exist) between which the flow
+        is linear in time, or None when it is not piecewise linear in time."""
+        return None
+
+    def time_span(self) -> tuple[float, float]:
+        """Times at which the flow is defined."""
+        return (-np.inf, np.inf)
+
+    def check_span(self, t0: float, t1: float) -> None:
+        """Raise :class:`~oceanreach.errors.FlowError` if ``[t0, t1]`` is not covered."""
+        from oceanreach.errors import FlowError
+
+        lo, hi = self.time_span()
+        if t0 < lo or t1 > hi:
+            raise FlowError(
+                f"time {t0:g}..{t1:g} is outside the flow's time span [{lo:g}, {hi:g}]; "
+                "choose t0 and t_max inside it"
+            )

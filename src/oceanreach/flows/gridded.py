@@ -1,0 +1,320 @@
+"""A flow given on a rectilinear grid by an :class:`xarray.Dataset` (an ocean forecast).
+
+Velocity is interpolated bilinearly in space and linearly in time between records. Land is NaN
+in ocean files; a NaN corner does not poison a sea point: the weights of the valid corners are
+renormalised, and only a point whose four corners are all land gets NaN.
+"""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+
+import numpy as np
+import xarray as xr
+
+from oceanreach.errors import FlowError, InvalidInput
+from oceanreach.flows.base import Flow
+
+__all__ = ["GriddedFlow"]
+
+_CACHE_RECORDS = 4
+
+
+def _sorter(name: str, values: np.ndarray):
+    """Indexer that sorts a 1-D coordinate into strictly increasing order (a view if possible)."""
+    d = np.diff(values)
+    if np.all(d > 0):
+        return slice(None)
+    if np.all(d < 0):
+        return slice(None, None, -1)
+    order = np.argsort(values, kind="stable")
+    dup = np.flatnonzero(np.diff(values[order]) == 0)
+    if dup.size:
+        raise InvalidInput(
+            f"coordinate {name!r} repeats the value {values[order][dup[0]]:g}; "
+            "its values must be distinct"
+        )
+    return order
+
+
+def _locate(c: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Cell index ``i`` (``c[i] <= q <= c[i+1]``) and fraction along it, for q inside ``c``."""
+    i = np.clip(np.searchsorted(c, q, side="right") - 1, 0, c.size - 2)
+    return i, (q - c[i]) / (c[i + 1] - c[i])
+
+
+class GriddedFlow(Flow):
+    """Velocity ``(u, v)`` on a rectilinear ``(time, y, x)`` grid, interpolated linearly.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        Holds the velocity components on dimensions ``(time, y, x)`` in any order, or on
+        ``(y, x)`` for a steady flow. ``x`` and ``y`` need 1-D coordinates with at least two
+        distinct values each; decreasing (or unsorted) coordinates, such as latitude stored
+        north to south, are sorted. Land is NaN: a node where u or v is NaN is land for both.
+        The data may be lazy (dask or an open netCDF file): only the records needed are
+        loaded, a few at a time.
+    u, v, x, y, time : str
+        Names of the two velocity variables and of the x, y and time dimensions. When the
+        variables have no ``time`` dimension, or it holds a single record, the flow is steady.
+
+    Attributes
+    ----------
+    steady : bool
+        True when the dataset has no time dimension or a single record.
+    time_origin : numpy.datetime64 or None
+        When the time coordinate is datetime64, times ``t`` given to and returned by this flow
+        are float seconds since this instant (the earliest record); convert a date with
+        ``(date - flow.time_origin) / np.timedelta64(1, "s")``. None for a float time
+        coordinate, whose values are used as they are.
+    """
+
+    def __init__(self, ds, *, u="u", v="v", x="x", y="y", time="time") -> None:
+        if not isinstance(ds, xr.Dataset):
+            raise InvalidInput(f"GriddedFlow(ds={type(ds).__name__}): ds must be an xarray.Dataset")
+        names = sorted(map(str, ds.data_vars))
+        for role, name in (("u", u), ("v", v)):
+            if name not in ds.data_vars:
+                raise InvalidInput(
+                    f"GriddedFlow {role}={name!r}: no such variable; the dataset has {names}"
+                )
+        da_u, da_v = ds[u], ds[v]
+        for role, da in (("u", da_u), ("v", da_v)):
+            if not np.issubdtype(da.dtype, np.number):
+                raise InvalidInput(f"variable {da.name!r} has dtype {da.dtype}; need numbers")
+            for dname in (x, y):
+                if dname not in da.dims:
+                    raise InvalidInput(
+                        f"GriddedFlow dimension {dname!r} not in {role}={da.name!r}, whose "
+                        f"dimensions are {tuple(map(str, da.dims))}; pass x=..., y=... by name"
+                    )
+        if set(da_u.dims) != set(da_v.dims):
+            raise InvalidInput(
+                f"u={u!r} has dimensions {tuple(map(str, da_u.dims))} but v={v!r} has "
+                f"{tuple(map(str, da_v.dims))}; they must match"
+            )
+        dims = (time, y, x) if time in da_u.dims else (y, x)
+        extra = [str(d) for d in da_u.dims if d not in dims]
+        if extra:
+            raise InvalidInput(
+                f"u={u!r} has dimensions {tuple(map(str, da_u.dims))}, extra {extra} beyond "
+                f"{(time, y, x)}: pass time=... if one is the time dimension, else select one "
+                f"index, e.g. ds.isel({extra[0]}=0)"
+            )
+        self._u = da_u.transpose(*dims)
+        self._v = da_v.transpose(*dims)
+        self._names = {"u": u, "v": v, "x": x, "y": y, "time": time}
+
+        self._xc, self._xi = self._space_coord(ds, x)
+        self._yc, self._yi = self._space_coord(ds, y)
+        self._tc, self._ti, self.time_origin = self._time_coord(ds, time, time in da_u.dims)
+        self.steady = self._tc.size <= 1
+        self._records: OrderedDict[int, np.ndarray] = OrderedDict()
+        self._speeds: dict[int, float] = {}
+
+    @staticmethod
+    def _coord(ds, name, what):
+        if name not in ds.coords or ds.coords[name].dims != (name,):
+            raise InvalidInput(
+                f"{what} dimension {name!r} needs a 1-D coordinate of the same name (a "
+                f"rectilinear grid); the dataset's coordinates are {sorted(map(str, ds.coords))}"
+            )
+        return ds.coords[name].values
+
+    @classmethod
+    def _space_coord(cls, ds, name):
+        c = cls._coord(ds, name, "space")
+        if not np.issubdtype(c.dtype, np.number) or not np.all(np.isfinite(c)):
+            raise InvalidInput(f"coordinate {name!r} = {c!r}: need finite numbers")
+        if c.size < 2:
+            raise InvalidInput(
+                f"coordinate {name!r} has {c.size} point(s); interpolation needs at least 2"
+            )
+        c = c.astype(float)
+        idx = _sorter(name, c)
+        return np.ascontiguousarray(c[idx]), idx
+
+    @classmethod
+    def _time_coord(cls, ds, name, present):
+        if not present:
+            return np.zeros(0), None, None
+        c, origin = cls._coord(ds, name, "time"), None
+        if np.issubdtype(c.dtype, np.datetime64) and c.size and not np.any(np.isnat(c)):
+            origin = c.min()
+            c = (c - origin) / np.timedelta64(1, "s")
+        elif np.issubdtype(c.dtype, np.timedelta64) and not np.any(np.isnat(c)):
+            c = c / np.timedelta64(1, "s")
+        if not np.issubdtype(c.dtype, np.number) or c.size == 0 or not np.all(np.isfinite(c)):
+            raise InvalidInput(
+                f"time coordinate {name!r} = {c!r}: need one or more finite numbers or "
+                "datetime64 values (convert cftime dates with ds.convert_calendar('standard'))"
+            )
+        c = c.astype(float)
+        idx = _sorter(name, c) if c.size > 1 else slice(None)
+        return np.ascontiguousarray(c[idx]), np.arange(c.size)[idx], origin
+
+    # -- data ---------------------------------------------------------------------------------
+
+    def _record(self, k: int) -> np.ndarray:
+        """Record ``k`` (in time order) as an array ``(c, ny, nx)`` holding u and v and, when the
+        record has land, the sea mask (c = 3; u = v = 0 on land) that renormalises weights."""
+        if k in self._records:
+            self._records.move_to_end(k)
+            return self._records[k]
+        comps = []
+        for da in (self._u, self._v):
+            if self._ti is not None:
+                da = da.isel({self._names["time"]: int(self._ti[k])})
+            a = np.asarray(da.values, dtype=float)
+            comps.append(a[self._yi][:, self._xi])
+        sea = np.isfinite(comps[0]) & np.isfinite(comps[1])
+        if not sea.all():
+            comps = [np.where(sea, c, 0.0) for c in comps] + [sea.astype(float)]
+        rec = np.stack(comps)
+        self._records[k] = rec
+        if len(self._records) > _CACHE_RECORDS:
+            self._records.popitem(last=False)
+        return rec
+
+    @staticmethod
+    def _bilinear(rec, iy, fy, ix, fx):
+        nx = rec.shape[2]
+        flat, k = rec.reshape(rec.shape[0], -1), iy * nx + ix
+
+        def corner(offset):
+            return np.take(flat, k + offset, axis=1)
+
+        gx, gy = 1.0 - fx, 1.0 - fy
+        r = gy * (gx * corner(0) + fx * corner(1)) + fy * (gx * corner(nx) + fx * corner(nx + 1))
+        if rec.shape[0] == 2:
+            return r[0], r[1]
+        out = np.full(r[:2].shape, np.nan)
+        np.divide(r[:2], r[2], out=out, where=r[2] > 0)
+        return out[0], out[1]
+
+    def _bracket(self, t: float) -> list[tuple[int, float]]:
+        """Records and weights whose linear combination gives the flow at time ``t``."""
+        if self.steady:
+            return [(0, 1.0)]
+        t = float(t)
+        lo, hi = self.time_span()
+        if not lo <= t <= hi:
+            raise FlowError(
+                f"t = {t:g} is outside the flow's time span [{lo:g}, {hi:g}]{self._unit()}; "
+                "evaluate the flow inside it"
+            )
+        tc = self._tc
+        i = min(int(np.searchsorted(tc, t, side="right")) - 1, tc.size - 2)
+        a = (t - tc[i]) / (tc[i + 1] - tc[i])
+        if a == 0.0:
+            return [(i, 1.0)]
+        if a == 1.0:
+            return [(i + 1, 1.0)]
+        return [(i, 1.0 - a), (i + 1, a)]
+
+    def _unit(self) -> str:
+        return "" if self.time_origin is None else f" (seconds since {self.time_origin})"
+
+    # -- Flow interface -----------------------------------------------------------------------
+
+    @property
+    def extent(self) -> tuple[tuple[float, float], tuple[float, float]]:
+        """``((x0, x1), (y0, y1))``, the bounds of the grid."""
+        return (float(self._xc[0]), float(self._xc[-1])), (float(self._yc[0]), float(self._yc[-1]))
+
+    def velocity(self, x, y, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """Velocity at points ``(x, y)`` and time ``t`` (ignored when steady).
+
+        Parameters
+        ----------
+        x, y : array_like
+            Broadcastable coordinates. Interpolation weights are found along x and along y
+            separately, so a grid sampled as ``x`` of shape ``(1, nx)`` and ``y`` of shape
+            ``(ny, 1)`` costs a search over ``nx + ny`` values only.
+        t : float
+            Time, inside :meth:`time_span`.
+
+        Returns
+        -------
+        u, v : numpy.ndarray
+            Float arrays of the broadcast shape; NaN where all four corners are land.
+
+        Raises
+        ------
+        FlowError
+            If a point is outside :attr:`extent` or ``t`` outside :meth:`time_span`.
+        """
+        x = np.asarray(x, dtype=float)
+        y = np.asarray(y, dtype=float)
+        try:
+            shape = np.broadcast_shapes(x.shape, y.shape)
+        except ValueError:
+            raise InvalidInput(
+                f"x of shape {x.shape} and y of shape {y.shape} do not broadcast"
+            ) from None
+        (x0, x1), (y0, y1) = self.extent
+        out_x, out_y = ~((x >= x0) & (x <= x1)), ~((y >= y0) & (y <= y1))
+        if out_x.any() or out_y.any():
+            bad = np.broadcast_to(out_x, shape) | np.broadcast_to(out_y, shape)
+            j = np.unravel_index(np.argmax(bad), shape)
+            px, py = np.broadcast_to(x, shape)[j], np.broadcast_to(y, shape)[j]
+            raise FlowError(
+                f"point (x={px:g}, y={py:g}) is outside the flow's extent x in [{x0:g}, {x1:g}], "
+                f"y in [{y0:g}, {y1:g}] ({int(bad.sum())} of {bad.size} points outside); "
+                "keep the domain inside the data"
+            )
+        terms = self._bracket(t)
+        ix, fx = _locate(self._xc, x)
+        iy, fy = _locate(self._yc, y)
+        u, v = self._bilinear(self._record(terms[0][0]), iy, fy, ix, fx)
+        if len(terms) == 2:
+            (_, w0), (k1, w1) = terms
+            u1, v1 = self._bilinear(self._record(k1), iy, fy, ix, fx)
+            u, v = w0 * u + w1 * u1, w0 * v + w1 * v1
+        return np.asarray(u), np.asarray(v)
+
+    def time_span(self) -> tuple[float, float]:
+        """First and last record times as floats (``(-inf, inf)`` when steady)."""
+        if self.steady:
+            return (-np.inf, np.inf)
+        return float(self._tc[0]), float(self._tc[-1])
+
+    def time_knots(self, t0: float, t1: float) -> np.ndarray | None:
+        """Record times in ``[t0, t1]``, plus the last one before ``t0`` and the first one after
+        ``t1`` when they exist. The flow is linear in time between consecutive knots. None when
+        steady."""
+        if t1 < t0:
+            raise InvalidInput(f"time_knots(t0={t0:g}, t1={t1:g}): need t0 <= t1")
+        if self.steady:
+            return None
+        start = max(int(np.searchsorted(self._tc, t0, side="left")) - 1, 0)
+        stop = int(np.searchsorted(self._tc, t1, side="right")) + 1
+        return self._tc[start:stop].copy()
+
+    def max_speed(self, t0: float, t1: float) -> float:
+        """Largest ``sqrt(u² + v²)`` at the grid nodes of the records that the flow on
+        ``[t0, t1]`` interpolates between (land ignored; 0.0 if all land)."""
+        if t1 < t0:
+            raise InvalidInput(f"max_speed(t0={t0:g}, t1={t1:g}): need t0 <= t1")
+        # Bilinear-in-space and linear-in-time interpolation, with the sea weights renormalised,
+        # gives a convex combination of node velocities; |.| is convex, so the node maximum
+        # bounds the speed everywhere in between.
+        if self.steady:
+            ks = range(1)
+        else:
+            lo = max(int(np.searchsorted(self._tc, t0, side="right")) - 1, 0)
+            hi = min(int(np.searchsorted(self._tc, t1, side="left")), self._tc.size - 1)
+            ks = range(lo, max(hi, lo) + 1)
+        for k in ks:
+            if k not in self._speeds:
+                rec = self._record(k)
+                self._speeds[k] = float(np.hypot(rec[0], rec[1]).max())
+        return max(self._speeds[k] for k in ks)
+
+    def __repr__(self) -> str:
+        n = self._names
+        return (
+            f"GriddedFlow(u={n['u']!r}, v={n['v']!r}, nx={self._xc.size}, ny={self._yc.size}, "
+            f"records={max(self._tc.size, 1)}, steady={self.steady})"
+        )

@@ -1,0 +1,154 @@
+"""The uniform 2-D planning grid.
+
+Cells are finite volumes: ``nx`` cells along x and ``ny`` along y, with centres at
+``x0 + (i + 1/2) dx``. Arrays on the grid are indexed ``[j, i]`` (y first), as in xarray's
+``(y, x)`` dimension order.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from oceanreach.errors import InvalidInput
+
+__all__ = ["Grid"]
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class Grid:
+    """A uniform rectangular grid of ``shape = (nx, ny)`` cells over ``x`` × ``y``.
+
+    Parameters
+    ----------
+    x, y : (float, float)
+        Extent of the domain along each axis (lower, upper), in the flow's length unit.
+    shape : (int, int)
+        Number of cells ``(nx, ny)`` along x and along y.
+    land : array of bool, shape (ny, nx), optional
+        True in cells that are land (stationary obstacles: the front never enters them).
+    """
+
+    x: tuple[float, float]
+    y: tuple[float, float]
+    shape: tuple[int, int]
+    land: np.ndarray | None = field(default=None)
+
+    def __post_init__(self) -> None:
+        for name in ("x", "y"):
+            lo, hi = (float(v) for v in getattr(self, name))
+            if not (np.isfinite(lo) and np.isfinite(hi) and hi > lo):
+                raise InvalidInput(
+                    f"Grid.{name} = {getattr(self, name)!r}: need finite (lower, upper) with upper > lower"
+                )
+            object.__setattr__(self, name, (lo, hi))
+        try:
+            nx, ny = (int(n) for n in self.shape)
+        except (TypeError, ValueError):
+            raise InvalidInput(f"Grid.shape = {self.shape!r}: need two integers (nx, ny)") from None
+        if nx < 4 or ny < 4:
+            raise InvalidInput(f"Grid.shape = {self.shape!r}: need at least 4 cells along each axis")
+        object.__setattr__(self, "shape", (nx, ny))
+        if self.land is not None:
+            land = np.asarray(self.land, dtype=bool)
+            if land.shape != (ny, nx):
+                raise InvalidInput(
+                    f"Grid.land has shape {land.shape}; it must be (ny, nx) = {(ny, nx)}"
+                )
+            land = land.copy()
+            land.setflags(write=False)
+            object.__setattr__(self, "land", land)
+
+    # ------------------------------------------------------------------ geometry
+    @property
+    def nx(self) -> int:
+        return self.shape[0]
+
+    @property
+    def ny(self) -> int:
+        return self.shape[1]
+
+    @property
+    def dx(self) -> float:
+        return (self.x[1] - self.x[0]) / self.nx
+
+    @property
+    def dy(self) -> float:
+        return (self.y[1] - self.y[0]) / self.ny
+
+    @property
+    def xc(self) -> np.ndarray:
+        """Cell-centre x coordinates, shape (nx,)."""
+        return self.x[0] + (np.arange(self.nx) + 0.5) * self.dx
+
+    @property
+    def yc(self) -> np.ndarray:
+        """Cell-centre y coordinates, shape (ny,)."""
+        return self.y[0] + (np.arange(self.ny) + 0.5) * self.dy
+
+    @property
+    def xf(self) -> np.ndarray:
+        """x coordinates of the cell faces normal to x, shape (nx + 1,)."""
+        return self.x[0] + np.arange(self.nx + 1) * self.dx
+
+    @property
+    def yf(self) -> np.ndarray:
+        """y coordinates of the cell faces normal to y, shape (ny + 1,)."""
+        return self.y[0] + np.arange(self.ny + 1) * self.dy
+
+    @property
+    def water(self) -> np.ndarray:
+        """Boolean mask of water cells, shape (ny, nx)."""
+        if self.land is None:
+            return np.ones((self.ny, self.nx), dtype=bool)
+        return ~self.land
+
+    def with_land(self, land: np.ndarray | Callable[[np.ndarray, np.ndarray], np.ndarray]) -> Grid:
+        """A copy of this grid with a land mask, given as an array or as a predicate
+        ``land(x, y) -> bool array`` evaluated at the cell centres."""
+        if callable(land):
+            X, Y = np.meshgrid(self.xc, self.yc)
+            land = np.asarray(land(X, Y), dtype=bool)
+        return Grid(x=self.x, y=self.y, shape=self.shape, land=land)
+
+    # ------------------------------------------------------------------ points
+    def contains(self, x: float, y: float) -> bool:
+        """True when (x, y) lies inside the domain (boundary included)."""
+        return self.x[0] <= x <= self.x[1] and self.y[0] <= y <= self.y[1]
+
+    def cell_of(self, x: float, y: float) -> tuple[int, int]:
+        """Index ``(j, i)`` of the cell holding the point (clipped to the grid)."""
+        i = int(np.clip(np.floor((x - self.x[0]) / self.dx), 0, self.nx - 1))
+        j = int(np.clip(np.floor((y - self.y[0]) / self.dy), 0, self.ny - 1))
+        return j, i
+
+    def is_water(self, x: float, y: float) -> bool:
+        """True when the point is in the domain and its cell is water."""
+        if not self.contains(x, y):
+            return False
+        if self.land is None:
+            return True
+        return not bool(self.land[self.cell_of(x, y)])
+
+    def check_point(self, name: str, point: tuple[float, float]) -> tuple[float, float]:
+        """Validate a start or goal point; raise :class:`InvalidInput` naming ``name``."""
+        try:
+            px, py = (float(v) for v in point)
+        except (TypeError, ValueError):
+            raise InvalidInput(f"{name} = {point!r}: need a pair of numbers (x, y)") from None
+        if not (np.isfinite(px) and np.isfinite(py)):
+            raise InvalidInput(f"{name} = {point!r}: coordinates must be finite")
+        if not self.contains(px, py):
+            raise InvalidInput(
+                f"{name} = ({px:g}, {py:g}) lies outside the grid: x must be in "
+                f"[{self.x[0]:g}, {self.x[1]:g}] and y in [{self.y[0]:g}, {self.y[1]:g}]"
+            )
+        if not self.is_water(px, py):
+            raise InvalidInput(f"{name} = ({px:g}, {py:g}) lies on land; choose a point in the water")
+        return px, py
+
+    def __repr__(self) -> str:
+        land = "" if self.land is None else f", land={int(self.land.sum())} cells"
+        return f"Grid(x={self.x}, y={self.y}, shape={self.shape}{land})"

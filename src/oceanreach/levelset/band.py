@@ -1,0 +1,260 @@
+"""The narrow band (Adalsteinsson & Sethian 1995) and its reinitialisation.
+
+The band is the set of water cells within a distance ``width`` of the front. Inside it the
+level-set function is kept close to a signed distance; outside it holds ``±width`` (sign: reached
+or not). When the front nears the band's edge, the band is rebuilt around the front's current
+position: the zero level is cut into segments by marching squares on the cell centres (the
+crossings are interpolated linearly, so the front moves by O(h²κ) at most), every cell within
+``width`` of a segment gets its exact distance to the front, and the spans are recomputed.
+The cost is proportional to the length of the front times ``width²``, never to the grid.
+"""
+
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+
+from oceanreach.levelset.kernels import FASTMATH, LAND_THRESHOLD
+
+_jit = nb.njit(cache=True, fastmath=FASTMATH, nogil=True)
+
+
+@_jit
+def spans_from_mask(mask):
+    """Row spans ``(J, I0, I1)`` of the True runs of a 2-D boolean mask."""
+    ny, nx = mask.shape
+    count = 0
+    for J in range(ny):
+        inside = False
+        for I in range(nx):
+            if mask[J, I] and not inside:
+                count += 1
+                inside = True
+            elif not mask[J, I]:
+                inside = False
+    spans = np.empty((count, 3), dtype=np.int64)
+    k = 0
+    for J in range(ny):
+        I = 0
+        while I < nx:
+            if mask[J, I]:
+                I0 = I
+                while I < nx and mask[J, I]:
+                    I += 1
+                spans[k, 0] = J
+                spans[k, 1] = I0
+                spans[k, 2] = I
+                k += 1
+            else:
+                I += 1
+    return spans
+
+
+@_jit
+def edge_cells(spans, inband, water):
+    """Band cells with a water 4-neighbour outside the band (the front must not come near)."""
+    out = np.empty((0, 2), dtype=np.int64)
+    n = 0
+    for k in range(spans.shape[0]):
+        n += spans[k, 2] - spans[k, 1]
+    buf = np.empty((n, 2), dtype=np.int64)
+    m = 0
+    for k in range(spans.shape[0]):
+        J = spans[k, 0]
+        for I in range(spans[k, 1], spans[k, 2]):
+            if ((water[J, I - 1] and not inband[J, I - 1]) or (water[J, I + 1] and not inband[J, I + 1])
+                    or (water[J - 1, I] and not inband[J - 1, I])
+                    or (water[J + 1, I] and not inband[J + 1, I])):
+                buf[m, 0] = J
+                buf[m, 1] = I
+                m += 1
+    out = buf[:m].copy()
+    return out
+
+
+@_jit
+def _sub(v, alt1, alt2, alt3):
+    # a land corner takes the value of the nearest water corner of its block
+    if v < LAND_THRESHOLD:
+        return v
+    if alt1 < LAND_THRESHOLD:
+        return alt1
+    if alt2 < LAND_THRESHOLD:
+        return alt2
+    return alt3
+
+
+@_jit
+def _seg_dist(px, py, ax, ay, bx, by):
+    ex = bx - ax
+    ey = by - ay
+    ll = ex * ex + ey * ey
+    t = 0.0
+    if ll > 0.0:
+        t = ((px - ax) * ex + (py - ay) * ey) / ll
+        t = min(max(t, 0.0), 1.0)
+    qx = ax + t * ex - px
+    qy = ay + t * ey - py
+    return np.sqrt(qx * qx + qy * qy)
+
+
+@_jit
+def _put(seg, m, px, py, p, q):
+    seg[m, 0] = px[p]
+    seg[m, 1] = py[p]
+    seg[m, 2] = px[q]
+    seg[m, 3] = py[q]
+
+
+@_jit
+def front_segments(phi, spans, dx, dy):
+    """Marching-squares segments of the zero level on the blocks whose lower-left cell is in the
+    band; coordinates in units of padded cell indices times (dx, dy). Returns (m, 4)."""
+    n = 0
+    for k in range(spans.shape[0]):
+        n += spans[k, 2] - spans[k, 1]
+    seg = np.empty((2 * n + 2, 4))
+    m = 0
+    px = np.empty(4)
+    py = np.empty(4)
+    for k in range(spans.shape[0]):
+        J = spans[k, 0]
+        for I in range(spans[k, 1], spans[k, 2]):
+            r00 = phi[J, I]
+            r10 = phi[J, I + 1]
+            r11 = phi[J + 1, I + 1]
+            r01 = phi[J + 1, I]
+            v00 = _sub(r00, r10, r01, r11)
+            v10 = _sub(r10, r00, r11, r01)
+            v11 = _sub(r11, r01, r10, r00)
+            v01 = _sub(r01, r11, r00, r10)
+            if v00 > LAND_THRESHOLD:
+                continue
+            i00 = v00 <= 0.0
+            i10 = v10 <= 0.0
+            i11 = v11 <= 0.0
+            i01 = v01 <= 0.0
+            if i00 == i10 and i10 == i11 and i11 == i01:
+                continue
+            c = 0
+            # edges in counter-clockwise order: bottom, right, top, left
+            if i00 != i10:
+                t = v00 / (v00 - v10)
+                px[c] = (I + t) * dx
+                py[c] = J * dy
+                c += 1
+            if i10 != i11:
+                t = v10 / (v10 - v11)
+                px[c] = (I + 1) * dx
+                py[c] = (J + t) * dy
+                c += 1
+            if i11 != i01:
+                t = v11 / (v11 - v01)
+                px[c] = (I + 1 - t) * dx
+                py[c] = (J + 1) * dy
+                c += 1
+            if i01 != i00:
+                t = v01 / (v01 - v00)
+                px[c] = I * dx
+                py[c] = (J + 1 - t) * dy
+                c += 1
+            if c == 2:
+                seg[m, 0] = px[0]
+                seg[m, 1] = py[0]
+                seg[m, 2] = px[1]
+                seg[m, 3] = py[1]
+                m += 1
+            elif c == 4:
+                # saddle: pair the crossings so that the centre value's side is connected
+                centre_in = (v00 + v10 + v11 + v01) <= 0.0
+                # crossings 0..3 lie on the bottom, right, top, left edges
+                if centre_in == i00:
+                    _put(seg, m, px, py, 0, 1)
+                    _put(seg, m + 1, px, py, 2, 3)
+                else:
+                    _put(seg, m, px, py, 3, 0)
+                    _put(seg, m + 1, px, py, 1, 2)
+                m += 2
+    return seg[:m]
+
+
+@_jit
+def reinitialise(buffers, cur, water, spans, dist, dx, dy, width):
+    """Rebuild the band around the zero level of ``buffers[cur]``.
+
+    ``buffers`` (nb, NY, NX): all level-set buffers, kept equal outside the band; ``water``
+    padded bool mask; ``dist`` padded scratch array filled with +inf (restored on return);
+    ``width`` the band half-width in length units. Returns ``(spans, inband)`` of the new band.
+    """
+    phi = buffers[cur]
+    NY, NX = phi.shape
+    seg = front_segments(phi, spans, dx, dy)
+    ri = int(np.ceil(width / dx)) + 1
+    rj = int(np.ceil(width / dy)) + 1
+    cap = max(16, seg.shape[0] * 8 + 16)
+    touched = np.empty((cap, 2), dtype=np.int64)
+    nt = 0
+    for s in range(seg.shape[0]):
+        ax, ay, bx, by = seg[s, 0], seg[s, 1], seg[s, 2], seg[s, 3]
+        # cell (J, I) has its centre at (I, J) * (dx, dy) in these coordinates
+        i0 = max(int(np.floor(min(ax, bx) / dx)) - ri, 0)
+        i1 = min(int(np.ceil(max(ax, bx) / dx)) + ri, NX - 1)
+        j0 = max(int(np.floor(min(ay, by) / dy)) - rj, 0)
+        j1 = min(int(np.ceil(max(ay, by) / dy)) + rj, NY - 1)
+        for J in range(j0, j1 + 1):
+            for I in range(i0, i1 + 1):
+                if not water[J, I]:
+                    continue
+                d = _seg_dist(I * dx, J * dy, ax, ay, bx, by)
+                if d < dist[J, I]:
+                    if dist[J, I] == np.inf:
+                        if nt == touched.shape[0]:
+                            grown = np.empty((2 * nt, 2), dtype=np.int64)
+                            grown[:nt] = touched[:nt]
+                            touched = grown
+                        touched[nt, 0] = J
+                        touched[nt, 1] = I
+                        nt += 1
+                    dist[J, I] = d
+    nbuf = buffers.shape[0]
+    # cells at the corners of a block the front crosses keep their values: the zero level stays
+    # exactly where the scheme put it (replacing them by the distance to the chords would move a
+    # convex front inward by its sagitta at every rebuild, an O(h) bias over a solve)
+    keep = np.zeros((NY, NX), dtype=np.bool_)
+    for k in range(spans.shape[0]):
+        J = spans[k, 0]
+        for I in range(spans[k, 1], spans[k, 2]):
+            for dj in range(-1, 1):
+                for di in range(-1, 1):
+                    v00 = phi[J + dj, I + di]
+                    v10 = phi[J + dj, I + di + 1]
+                    v01 = phi[J + dj + 1, I + di]
+                    v11 = phi[J + dj + 1, I + di + 1]
+                    n_in = (v00 <= 0.0) + (v10 <= 0.0) + (v01 <= 0.0) + (v11 <= 0.0)
+                    mx = max(v00, v10, v01, v11)
+                    if 0 < n_in < 4 and mx < LAND_THRESHOLD:
+                        keep[J, I] = True
+    # the old band falls back to ±width ...
+    for k in range(spans.shape[0]):
+        J = spans[k, 0]
+        for I in range(spans[k, 1], spans[k, 2]):
+            v = phi[J, I]
+            if not keep[J, I]:
+                v = width if v > 0.0 else -width
+            for q in range(nbuf):
+                buffers[q, J, I] = v
+    # ... and every cell within width of the front gets its signed distance (the sign is read
+    # from the old band value, which the loop above kept)
+    inband = np.zeros((NY, NX), dtype=np.bool_)
+    for k in range(nt):
+        J = touched[k, 0]
+        I = touched[k, 1]
+        d = dist[J, I]
+        dist[J, I] = np.inf
+        if d < width:
+            if not keep[J, I]:
+                v = d if phi[J, I] > 0.0 else -d
+                for q in range(nbuf):
+                    buffers[q, J, I] = v
+            inband[J, I] = True
+    return spans_from_mask(inband), inband

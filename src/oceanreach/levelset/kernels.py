@@ -1,0 +1,296 @@
+"""Compiled level-set kernels (Numba).
+
+Every kernel works on *padded* arrays: a frame of ``GHOST`` cells surrounds the grid, and land
+and ghost cells hold ``LAND_VALUE`` (a huge positive level-set value: never reached). The work is
+done only on the narrow band, given as *spans*: rows ``spans[k] = (J, I0, I1)`` meaning padded
+cells ``(J, I0) … (J, I1 - 1)``; spans hold water cells only.
+
+Each operator kernel performs one Runge–Kutta stage in Shu–Osher form,
+
+    out = a * base + b * (src - h * L(src)),
+
+so that forward Euler (a = 0, b = 1) and the SSP Runge–Kutta methods share one kernel.
+Land and ghost neighbours are replaced inside the stencils by the nearest water value of the
+same stencil (a zero-gradient, i.e. zero normal flux, wall condition), so the front goes
+around islands and is never fed from land.
+"""
+
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+
+GHOST = 3
+LAND_VALUE = 1.0e30
+#: Values above this are land or ghost cells.
+LAND_THRESHOLD = 1.0e29
+
+# fastmath without "nnan"/"ninf": NaN marks unreached cells and must survive.
+FASTMATH = {"contract", "arcp", "nsz", "afn", "reassoc"}
+_jit = nb.njit(cache=True, fastmath=FASTMATH, nogil=True)
+
+
+@_jit
+def _wall(v, inner):
+    # a land/ghost neighbour is replaced by the stencil's inner value (zero-gradient wall)
+    return inner if v > LAND_THRESHOLD else v
+
+
+@_jit
+def _minmod(a, b):
+    if a * b <= 0.0:
+        return 0.0
+    return a if abs(a) < abs(b) else b
+
+
+@_jit
+def _mc(a, b):
+    # monotonised-central limiter applied to the two one-sided differences a, b
+    if a * b <= 0.0:
+        return 0.0
+    s = 1.0 if a > 0.0 else -1.0
+    return s * min(2.0 * abs(a), 2.0 * abs(b), 0.5 * abs(a + b))
+
+
+# --------------------------------------------------------------------------- normal motion
+@_jit
+def _godunov(dm, dp):
+    # Osher–Sethian upwind squared derivative for an outward-moving front (F >= 0)
+    m = dm if dm > 0.0 else 0.0
+    p = dp if dp < 0.0 else 0.0
+    return m * m + p * p
+
+
+@_jit
+def normal_godunov1(src, base, out, spans, h, speed, idx, idy, a, b):
+    """First-order Godunov stage for ``φ_t + F|∇φ| = 0``."""
+    for k in range(spans.shape[0]):
+        J = spans[k, 0]
+        for I in range(spans[k, 1], spans[k, 2]):
+            c = src[J, I]
+            w = _wall(src[J, I - 1], c)
+            e = _wall(src[J, I + 1], c)
+            s = _wall(src[J - 1, I], c)
+            n = _wall(src[J + 1, I], c)
+            g2 = _godunov((c - w) * idx, (e - c) * idx) + _godunov((c - s) * idy, (n - c) * idy)
+            out[J, I] = a * base[J, I] + b * (c - h * speed * np.sqrt(g2))
+
+
+@_jit
+def _eno2_pair(m2, m1, c, p1, p2, inv):
+    # second-order ENO one-sided derivatives (D⁻, D⁺) from five values along one axis
+    dmm = c - 2.0 * m1 + m2
+    d00 = p1 - 2.0 * c + m1
+    dpp = p2 - 2.0 * p1 + c
+    dm = (c - m1 + 0.5 * _minmod(dmm, d00)) * inv
+    dp = (p1 - c - 0.5 * _minmod(d00, dpp)) * inv
+    return dm, dp
+
+
+@_jit
+def normal_eno2(src, base, out, spans, h, speed, idx, idy, a, b):
+    """Second-order ENO stage for ``φ_t + F|∇φ| = 0``."""
+    for k in range(spans.shape[0]):
+        J = spans[k, 0]
+        for I in range(spans[k, 1], spans[k, 2]):
+            c = src[J, I]
+            w1 = _wall(src[J, I - 1], c)
+            w2 = _wall(src[J, I - 2], w1)
+            e1 = _wall(src[J, I + 1], c)
+            e2 = _wall(src[J, I + 2], e1)
+            s1 = _wall(src[J - 1, I], c)
+            s2 = _wall(src[J - 2, I], s1)
+            n1 = _wall(src[J + 1, I], c)
+            n2 = _wall(src[J + 2, I], n1)
+            dxm, dxp = _eno2_pair(w2, w1, c, e1, e2, idx)
+            dym, dyp = _eno2_pair(s2, s1, c, n1, n2, idy)
+            g2 = _godunov(dxm, dxp) + _godunov(dym, dyp)
+            out[J, I] = a * base[J, I] + b * (c - h * speed * np.sqrt(g2))
+
+
+@_jit
+def _weno5(v1, v2, v3, v4, v5):
+    # Jiang–Shu WENO5 reconstruction of a derivative from five consecutive differences
+    s1 = 13.0 / 12.0 * (v1 - 2.0 * v2 + v3) ** 2 + 0.25 * (v1 - 4.0 * v2 + 3.0 * v3) ** 2
+    s2 = 13.0 / 12.0 * (v2 - 2.0 * v3 + v4) ** 2 + 0.25 * (v2 - v4) ** 2
+    s3 = 13.0 / 12.0 * (v3 - 2.0 * v4 + v5) ** 2 + 0.25 * (3.0 * v3 - 4.0 * v4 + v5) ** 2
+    eps = 1e-6 * max(v1 * v1, v2 * v2, v3 * v3, v4 * v4, v5 * v5) + 1e-99
+    a1 = 0.1 / (s1 + eps) ** 2
+    a2 = 0.6 / (s2 + eps) ** 2
+    a3 = 0.3 / (s3 + eps) ** 2
+    p1 = v1 / 3.0 - 7.0 / 6.0 * v2 + 11.0 / 6.0 * v3
+    p2 = -v2 / 6.0 + 5.0 / 6.0 * v3 + v4 / 3.0
+    p3 = v3 / 3.0 + 5.0 / 6.0 * v4 - v5 / 6.0
+    return (a1 * p1 + a2 * p2 + a3 * p3) / (a1 + a2 + a3)
+
+
+@_jit
+def _weno5_pair(m3, m2, m1, c, p1, p2, p3, inv):
+    d1 = (m2 - m3) * inv
+    d2 = (m1 - m2) * inv
+    d3 = (c - m1) * inv
+    d4 = (p1 - c) * inv
+    d5 = (p2 - p1) * inv
+    d6 = (p3 - p2) * inv
+    return _weno5(d1, d2, d3, d4, d5), _weno5(d6, d5, d4, d3, d2)
+
+
+@_jit
+def normal_weno5(src, base, out, spans, h, speed, idx, idy, a, b):
+    """Fifth-order WENO stage for ``φ_t + F|∇φ| = 0``."""
+    for k in range(spans.shape[0]):
+        J = spans[k, 0]
+        for I in range(spans[k, 1], spans[k, 2]):
+            c = src[J, I]
+            w1 = _wall(src[J, I - 1], c)
+            w2 = _wall(src[J, I - 2], w1)
+            w3 = _wall(src[J, I - 3], w2)
+            e1 = _wall(src[J, I + 1], c)
+            e2 = _wall(src[J, I + 2], e1)
+            e3 = _wall(src[J, I + 3], e2)
+            s1 = _wall(src[J - 1, I], c)
+            s2 = _wall(src[J - 2, I], s1)
+            s3 = _wall(src[J - 3, I], s2)
+            n1 = _wall(src[J + 1, I], c)
+            n2 = _wall(src[J + 2, I], n1)
+            n3 = _wall(src[J + 3, I], n2)
+            dxm, dxp = _weno5_pair(w3, w2, w1, c, e1, e2, e3, idx)
+            dym, dyp = _weno5_pair(s3, s2, s1, c, n1, n2, n3, idy)
+            g2 = _godunov(dxm, dxp) + _godunov(dym, dyp)
+            out[J, I] = a * base[J, I] + b * (c - h * speed * np.sqrt(g2))
+
+
+# --------------------------------------------------------------------------- advection
+@_jit
+def _face(vel, m2, m1, p1, p2):
+    # MC-limited upwind value at the face between m1 and p1 for a face velocity vel
+    if vel >= 0.0:
+        return m1 + 0.5 * _mc(m1 - m2, p1 - m1)
+    return p1 - 0.5 * _mc(p1 - m1, p2 - p1)
+
+
+@_jit
+def advect_mc(src, base, out, spans, h, uf, vf, idx, idy, a, b):
+    """TVD (MC limiter) stage for ``φ_t + V·∇φ = 0`` with face-centred velocities.
+
+    ``uf[J, I]`` is u on the west face of padded cell (J, I), ``vf[J, I]`` v on its south face;
+    they vanish on faces that touch land or the domain boundary (zero normal flux).
+    The rate is ``(u_e (φ_e − φ) − u_w (φ_w − φ)) / dx + (v_n (φ_n − φ) − v_s (φ_s − φ)) / dy``,
+    the upwind finite-volume form of ``V·∇φ`` that is exact for linear φ and any V.
+    """
+    for k in range(spans.shape[0]):
+        J = spans[k, 0]
+        for I in range(spans[k, 1], spans[k, 2]):
+            c = src[J, I]
+            w1 = _wall(src[J, I - 1], c)
+            w2 = _wall(src[J, I - 2], w1)
+            e1 = _wall(src[J, I + 1], c)
+            e2 = _wall(src[J, I + 2], e1)
+            s1 = _wall(src[J - 1, I], c)
+            s2 = _wall(src[J - 2, I], s1)
+            n1 = _wall(src[J + 1, I], c)
+            n2 = _wall(src[J + 2, I], n1)
+            ue = uf[J, I + 1]
+            uw = uf[J, I]
+            vn = vf[J + 1, I]
+            vs = vf[J, I]
+            rate = (ue * (_face(ue, w1, c, e1, e2) - c) - uw * (_face(uw, w2, w1, c, e1) - c)) * idx
+            rate += (vn * (_face(vn, s1, c, n1, n2) - c) - vs * (_face(vs, s2, s1, c, n1) - c)) * idy
+            out[J, I] = a * base[J, I] + b * (c - h * rate)
+
+
+@_jit
+def interpolate_faces(stack_u, stack_v, slots, weights, uf, vf, spans):
+    """``uf, vf = Σ_q weights[q] · stack[slots[q]]`` on the faces of the band cells (time
+    interpolation between knot snapshots)."""
+    m = slots.shape[0]
+    for k in range(spans.shape[0]):
+        J = spans[k, 0]
+        I0 = spans[k, 1]
+        I1 = spans[k, 2]
+        for I in range(I0, I1 + 1):
+            acc = 0.0
+            for q in range(m):
+                acc += weights[q] * stack_u[slots[q], J, I]
+            uf[J, I] = acc
+        for I in range(I0, I1):
+            acc_s = 0.0
+            acc_n = 0.0
+            for q in range(m):
+                acc_s += weights[q] * stack_v[slots[q], J, I]
+                acc_n += weights[q] * stack_v[slots[q], J + 1, I]
+            vf[J, I] = acc_s
+            vf[J + 1, I] = acc_n
+
+
+# --------------------------------------------------------------------------- bookkeeping
+@_jit
+def record_arrival(old, new, arrival, spans, t, dt):
+    """First time each band cell's φ becomes ≤ 0, linear in time inside the step.
+
+    ``arrival`` is unpadded (ny, nx), NaN where not reached yet.
+    """
+    g = GHOST
+    for k in range(spans.shape[0]):
+        J = spans[k, 0]
+        for I in range(spans[k, 1], spans[k, 2]):
+            p1 = new[J, I]
+            if p1 <= 0.0 and np.isnan(arrival[J - g, I - g]):
+                p0 = old[J, I]
+                theta = p0 / (p0 - p1) if p0 > 0.0 else 0.0
+                arrival[J - g, I - g] = t + dt * theta
+
+
+@_jit
+def copy_band(src, dst, spans):
+    for k in range(spans.shape[0]):
+        J = spans[k, 0]
+        for I in range(spans[k, 1], spans[k, 2]):
+            dst[J, I] = src[J, I]
+
+
+@_jit
+def min_abs_at(phi, cells):
+    """``min |φ|`` over a list of padded cells ``cells[k] = (J, I)``."""
+    m = np.inf
+    for k in range(cells.shape[0]):
+        v = abs(phi[cells[k, 0], cells[k, 1]])
+        if v < m:
+            m = v
+    return m
+
+
+@_jit
+def bilinear_padded(phi, x, y, x0, y0, dx, dy, nx, ny):
+    """Bilinear value of a padded cell-centred field at a point (clamped to the centres)."""
+    fx = (x - x0) / dx - 0.5
+    fy = (y - y0) / dy - 0.5
+    fx = min(max(fx, 0.0), nx - 1.0)
+    fy = min(max(fy, 0.0), ny - 1.0)
+    i = min(int(fx), nx - 2)
+    j = min(int(fy), ny - 2)
+    tx = fx - i
+    ty = fy - j
+    g = GHOST
+    v00 = phi[j + g, i + g]
+    v10 = phi[j + g, i + 1 + g]
+    v01 = phi[j + 1 + g, i + g]
+    v11 = phi[j + 1 + g, i + 1 + g]
+    # a land corner carries no information: weight the water corners only
+    w00 = (1 - tx) * (1 - ty) * (v00 < LAND_THRESHOLD)
+    w10 = tx * (1 - ty) * (v10 < LAND_THRESHOLD)
+    w01 = (1 - tx) * ty * (v01 < LAND_THRESHOLD)
+    w11 = tx * ty * (v11 < LAND_THRESHOLD)
+    wsum = w00 + w10 + w01 + w11
+    if wsum <= 0.0:
+        return LAND_VALUE
+    acc = 0.0
+    if w00 > 0:
+        acc += w00 * v00
+    if w10 > 0:
+        acc += w10 * v10
+    if w01 > 0:
+        acc += w01 * v01
+    if w11 > 0:
+        acc += w11 * v11
+    return acc / wsum

@@ -1,0 +1,89 @@
+"""Settings of the forward level-set solve, with presets."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+from oceanreach.errors import InvalidInput
+from oceanreach.levelset.schemes import (
+    ENO2,
+    EULER,
+    GODUNOV1,
+    MC,
+    RK2,
+    RK3,
+    WENO5,
+    AdvectionScheme,
+    NormalScheme,
+    TimeIntegrator,
+    resolve,
+)
+
+__all__ = ["PRESETS", "Settings"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class Settings:
+    """How the reachability front is computed.
+
+    Attributes
+    ----------
+    normal : NormalScheme
+        Scheme for the normal-motion term ``F|∇φ|`` (``GODUNOV1``, ``ENO2``, ``WENO5``).
+    advection : AdvectionScheme
+        Scheme for ``V·∇φ`` (``MC``: TVD with the monotonised-central limiter).
+    integrator : TimeIntegrator
+        SSP Runge–Kutta method used inside each fractional step (``EULER``, ``RK2``, ``RK3``).
+    cfl : float
+        Time step ``Δt = cfl · min(Δx, Δy) / (F + max|V|)``.
+    band_width : float
+        Half-width of the narrow band, in cells.
+    start_radius : float
+        Radius of the small-time start disc, in cells (Section 2: the exact small-time
+        reachable set of a point start).
+    flow_tolerance : float
+        Relative accuracy of the time interpolation of smooth unsteady flows.
+    """
+
+    normal: NormalScheme = ENO2
+    advection: AdvectionScheme = MC
+    integrator: TimeIntegrator = RK2
+    cfl: float = 0.5
+    band_width: float = 8.0
+    start_radius: float = 3.0
+    flow_tolerance: float = 1e-5
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "normal", resolve("normal", self.normal))
+        object.__setattr__(self, "advection", resolve("advection", self.advection))
+        object.__setattr__(self, "integrator", resolve("integrator", self.integrator))
+        if not 0.0 < float(self.cfl) <= 1.0:
+            raise InvalidInput(f"Settings.cfl = {self.cfl!r}: must be in (0, 1]")
+        need = self.normal.stencil + 3
+        if not float(self.band_width) >= need:
+            raise InvalidInput(
+                f"Settings.band_width = {self.band_width!r}: must be at least {need} cells for "
+                f"the {self.normal.name} scheme"
+            )
+        if not float(self.start_radius) >= 1.0:
+            raise InvalidInput(f"Settings.start_radius = {self.start_radius!r}: must be >= 1 cell")
+        if not 0.0 < float(self.flow_tolerance) < 1.0:
+            raise InvalidInput(f"Settings.flow_tolerance = {self.flow_tolerance!r}: must be in (0, 1)")
+
+    @classmethod
+    def preset(cls, name: str) -> Settings:
+        """``"fast"`` (first order), ``"default"`` (second order) or ``"accurate"`` (WENO5, RK3)."""
+        try:
+            return PRESETS[name]
+        except KeyError:
+            raise InvalidInput(f"preset = {name!r}: choose one of {sorted(PRESETS)}") from None
+
+    def replace(self, **changes) -> Settings:
+        return replace(self, **changes)
+
+
+PRESETS = {
+    "fast": Settings(normal=GODUNOV1, integrator=EULER),
+    "default": Settings(),
+    "accurate": Settings(normal=WENO5, integrator=RK3, cfl=0.4),
+}

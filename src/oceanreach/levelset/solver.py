@@ -1,0 +1,248 @@
+"""The forward reachability solve: fractional steps (Eq. A.1–A.3) on a narrow band.
+
+``reach`` evolves ``φ_t + F|∇φ| + V·∇φ = 0`` (Eq. 3) from a point start, records for every cell
+the first time the front reaches it, and stops when every goal is reached (or at ``t_max``).
+"""
+
+from __future__ import annotations
+
+import time as _time
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from oceanreach.errors import InvalidInput, UnreachableGoal
+from oceanreach.flows.base import Flow
+from oceanreach.grid import Grid
+from oceanreach.levelset import band as _band
+from oceanreach.levelset import kernels as K
+from oceanreach.levelset.result import ReachResult, StartDisc
+from oceanreach.levelset.sampling import FlowSampler
+from oceanreach.levelset.settings import Settings
+
+__all__ = ["reach"]
+
+
+def _check_speed(speed) -> float:
+    try:
+        F = float(speed)
+    except (TypeError, ValueError):
+        raise InvalidInput(f"speed = {speed!r}: need a positive number") from None
+    if not (np.isfinite(F) and F > 0.0):
+        raise InvalidInput(f"speed = {speed!r}: the vehicle speed must be a finite number > 0")
+    return F
+
+
+def _drift(flow: Flow, start, t0: float, tau: float, n: int = 16) -> np.ndarray:
+    """Position at ``t0 + tau`` of a fluid particle released at ``start`` (RK4)."""
+    p = np.array(start, dtype=float)
+    h = tau / n
+
+    def f(q, t):
+        u, v = flow.velocity(np.array([q[0]]), np.array([q[1]]), t)
+        return np.array([float(u[0]), float(v[0])])
+
+    t = t0
+    for _ in range(n):
+        k1 = f(p, t)
+        k2 = f(p + 0.5 * h * k1, t + 0.5 * h)
+        k3 = f(p + 0.5 * h * k2, t + 0.5 * h)
+        k4 = f(p + h * k3, t + h)
+        p = p + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+        t += h
+    return p
+
+
+def _start_disc(flow: Flow, grid: Grid, start, speed: float, t0: float, settings: Settings):
+    """The exact small-time reachable set of the point start: a disc of radius ``F τ`` centred on
+    the drifted start (Section 2); its radius is a few cells, smaller near land."""
+    h = max(grid.dx, grid.dy)
+    r0 = settings.start_radius * h
+    if grid.land is not None and grid.land.any():
+        X, Y = np.meshgrid(grid.xc, grid.yc)
+        d_land = float(np.min(np.hypot(X[grid.land] - start[0], Y[grid.land] - start[1])))
+        r0 = min(r0, max(d_land - 1.5 * h, 0.5 * h))
+    tau = r0 / speed
+    centre = _drift(flow, start, t0, tau)
+    return StartDisc(start=tuple(start), centre=(float(centre[0]), float(centre[1])), radius=r0,
+                     tau=tau, t0=t0, speed=speed)
+
+
+def reach(
+    flow: Flow,
+    grid: Grid,
+    *,
+    start: tuple[float, float],
+    speed: float,
+    t0: float = 0.0,
+    goals: Sequence[tuple[float, float]] = (),
+    t_max: float | None = None,
+    settings: Settings | None = None,
+    progress: Callable[[float, int], None] | None = None,
+) -> ReachResult:
+    """Evolve the reachability front from ``start`` released at ``t0``.
+
+    Parameters
+    ----------
+    flow, grid
+        The current and the planning grid.
+    start : (x, y)
+        Start point (anywhere in the water).
+    speed : float
+        Vehicle speed through the water, F > 0.
+    goals : sequence of (x, y)
+        The solve stops once the front has reached all of them (and the cells around them).
+    t_max : float, optional
+        Latest time; default ``t0 + 20 · diagonal / F``. A goal not reached by then raises
+        :class:`UnreachableGoal`. Without goals the front is evolved to ``t_max``.
+    settings : Settings
+        Schemes and numerical parameters; default ``Settings()``.
+    progress : callable(t, steps), optional
+        Called after each step.
+    """
+    settings = settings or Settings()
+    F = _check_speed(speed)
+    start = grid.check_point("start", start)
+    goals = [grid.check_point(f"goals[{k}]", g) for k, g in enumerate(goals)]
+    try:
+        t0 = float(t0)
+    except (TypeError, ValueError):
+        raise InvalidInput(f"t0 = {t0!r}: need a number") from None
+    diag = float(np.hypot(grid.x[1] - grid.x[0], grid.y[1] - grid.y[0]))
+    if t_max is None:
+        t_max = t0 + 20.0 * diag / F
+        span_end = flow.time_span()[1]
+        if np.isfinite(span_end):
+            t_max = min(t_max, span_end)
+    t_max = float(t_max)
+    if not t_max > t0:
+        raise InvalidInput(f"t_max = {t_max!r}: must be later than t0 = {t0!r}")
+    flow.check_span(t0, t_max)
+    if not goals and t_max is None:
+        raise InvalidInput("reach() without goals needs t_max")
+
+    wall0 = _time.perf_counter()
+    g = K.GHOST
+    ny, nx = grid.ny, grid.nx
+    dx, dy = grid.dx, grid.dy
+    h = min(dx, dy)
+    width = settings.band_width * max(dx, dy)
+
+    # ---- initial condition: signed distance to the start disc, clamped to the band
+    disc = _start_disc(flow, grid, start, F, t0, settings)
+    water = np.zeros((ny + 2 * g, nx + 2 * g), dtype=bool)
+    water[g:-g, g:-g] = grid.water
+    X, Y = np.meshgrid(grid.xc, grid.yc)
+    phi0 = np.hypot(X - disc.centre[0], Y - disc.centre[1]) - disc.radius
+    buffers = np.full((4, ny + 2 * g, nx + 2 * g), K.LAND_VALUE)
+    interior = np.clip(phi0, -width, width)
+    buffers[:, g:-g, g:-g] = np.where(grid.water, interior, K.LAND_VALUE)
+    inband = water & (np.abs(buffers[0]) < width)
+    spans = _band.spans_from_mask(inband)
+    edges = _band.edge_cells(spans, inband, water)
+    dist = np.full(water.shape, np.inf)
+
+    arrival = np.full((ny, nx), np.nan)
+    inside = (phi0 <= 0.0) & grid.water
+    arrival[inside] = disc.arrival(X[inside], Y[inside])
+
+    goal_time = [np.nan] * len(goals)
+    goal_phi = []
+    for k, (gx, gy) in enumerate(goals):
+        if np.hypot(gx - disc.centre[0], gy - disc.centre[1]) <= disc.radius:
+            goal_time[k] = float(disc.arrival(np.array([gx]), np.array([gy]))[0])
+        goal_phi.append(K.bilinear_padded(buffers[0], gx, gy, grid.x[0], grid.y[0], dx, dy, nx, ny))
+    goal_blocks = [_goal_block(grid, gpt) for gpt in goals]
+
+    sampler = FlowSampler(flow, grid, tolerance=settings.flow_tolerance)
+    uf = np.zeros_like(sampler.stack_u[0])
+    vf = np.zeros_like(sampler.stack_v[0])
+    normal = settings.normal.kernel
+    advect = settings.advection.kernel
+    stages = settings.integrator.stages
+    idx, idy = 1.0 / dx, 1.0 / dy
+    trigger = (max(settings.normal.stencil, settings.advection.stencil) + 1.5) * max(dx, dy)
+
+    def substep(kernel, extra, inp, protected, hstep):
+        src = inp
+        for a, b in stages:
+            dst = next(q for q in range(4) if q not in (protected, inp, src))
+            kernel(buffers[src], buffers[inp], buffers[dst], spans, hstep, *extra, a, b)
+            src = dst
+        return src
+
+    t = t0 + disc.tau
+    cur = 0
+    steps = 0
+    rebuilds = 0
+    cell_steps = 0
+    extra_steps = 0
+    stop_reason = "t_max"
+    while True:
+        if goals and all(np.isfinite(goal_time)):
+            if extra_steps >= 40 or all((np.isfinite(arrival[b]) | ~grid.water[b]).all()
+                                        for b in goal_blocks):
+                stop_reason = "goals reached"
+                break
+            extra_steps += 1
+        if t >= t_max - 1e-12 * max(1.0, abs(t_max)):
+            break
+        if spans.shape[0] == 0:
+            stop_reason = "front stopped"
+            break
+        vmax = sampler.speed_bound(t, t + h / F)
+        dt = min(settings.cfl * h / (F + vmax), t_max - t)
+        slots, weights = sampler.at(t + 0.5 * dt)
+        K.interpolate_faces(sampler.stack_u, sampler.stack_v, slots, weights, uf, vf, spans)
+        p = substep(normal, (F, idx, idy), cur, cur, 0.5 * dt)
+        p = substep(advect, (uf, vf, idx, idy), p, cur, dt)
+        p = substep(normal, (F, idx, idy), p, cur, 0.5 * dt)
+        K.record_arrival(buffers[cur], buffers[p], arrival, spans, t, dt)
+        for k, (gx, gy) in enumerate(goals):
+            if np.isfinite(goal_time[k]):
+                continue
+            new = K.bilinear_padded(buffers[p], gx, gy, grid.x[0], grid.y[0], dx, dy, nx, ny)
+            old = goal_phi[k]
+            if new <= 0.0:
+                goal_time[k] = t + dt * (old / (old - new) if old > 0.0 else 0.0)
+            goal_phi[k] = new
+        cell_steps += int(np.sum(spans[:, 2] - spans[:, 1]))
+        cur = p
+        t += dt
+        steps += 1
+        if progress is not None:
+            progress(t, steps)
+        # rebuild the band before the front comes within a stencil of its edge
+        if edges.shape[0] and K.min_abs_at(buffers[cur], edges) < trigger:
+            spans, inband = _band.reinitialise(buffers, cur, water, spans, dist, dx, dy, width)
+            edges = _band.edge_cells(spans, inband, water)
+            rebuilds += 1
+
+    wall = _time.perf_counter() - wall0
+    result = ReachResult(
+        grid=grid, flow=flow, start=start, speed=F, t0=t0, t_end=t, arrival=arrival,
+        goals=list(goals), goal_times=[float(v) for v in goal_time], disc=disc,
+        settings=settings,
+        stats={
+            "steps": steps, "rebuilds": rebuilds, "active_cell_steps": cell_steps,
+            "flow_samples": sampler.samples, "wall_s": wall, "stop": stop_reason,
+            "dt_last": float(dt) if steps else float("nan"),
+        },
+    )
+    missing = [k for k, v in enumerate(goal_time) if not np.isfinite(v)]
+    if missing:
+        pts = ", ".join(f"goals[{k}] = ({goals[k][0]:g}, {goals[k][1]:g})" for k in missing)
+        why = "the front stopped (enclosed by land or by the current)" if stop_reason == "front stopped" \
+            else f"goal not reachable by t_max = {t_max:g}"
+        raise UnreachableGoal(f"{pts}: {why}; a later t_max or a faster vehicle may reach it",
+                              result=result)
+    return result
+
+
+def _goal_block(grid: Grid, goal) -> tuple[slice, slice]:
+    """The 4 × 4 cells around a goal whose arrival times its heading is computed from."""
+    fx = (goal[0] - grid.x[0]) / grid.dx - 0.5
+    fy = (goal[1] - grid.y[0]) / grid.dy - 0.5
+    i = int(np.floor(fx))
+    j = int(np.floor(fy))
+    return (slice(max(j - 1, 0), min(j + 3, grid.ny)), slice(max(i - 1, 0), min(i + 3, grid.nx)))

@@ -1,0 +1,175 @@
+"""Backtracking the optimal route from the arrival-time field (Eq. 8, A.4).
+
+On the front at time t the outward normal ``∇φ/|∇φ|`` equals ``∇T/|∇T|``, so the route needs
+only the arrival-time field T(x): from the goal at its arrival time, integrate
+
+    dX/dt = F ∇T/|∇T| + V(X, t)
+
+backward in time (classical RK4), and after each step project the point back onto the isochrone
+``T(X) = t`` (one Newton step along ∇T, as in Appendix A.2). Two places need care:
+
+* **the start**: T has a cone point there. Inside the start disc the exact small-time solution
+  is used: a straight ground track from the start, heading ``(X − start − V̄τ)/|…|``;
+* **where optimal routes meet**: T has a ridge (a kink). Gradients are taken one-sided towards
+  the earlier-reached neighbour wherever the two one-sided slopes disagree, so each route follows
+  one of the two branches; a goal on a ridge is flagged (``Route.unique = False``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from oceanreach.levelset.result import ReachResult
+from oceanreach.planning.route import Route
+
+__all__ = ["arrival_gradient", "backtrack"]
+
+
+def _axis_gradient(T: np.ndarray, axis: int, h: float) -> np.ndarray:
+    """Derivative of T along one axis: centred where smooth, one-sided towards the smaller
+    (upwind) neighbour at kinks and next to unreached or land cells."""
+    Tm = np.full_like(T, np.nan)
+    Tp = np.full_like(T, np.nan)
+    if axis == 1:
+        Tm[:, 1:] = T[:, :-1]
+        Tp[:, :-1] = T[:, 1:]
+    else:
+        Tm[1:, :] = T[:-1, :]
+        Tp[:-1, :] = T[1:, :]
+    dm = (T - Tm) / h
+    dp = (Tp - T) / h
+    centred = 0.5 * (dm + dp)
+    with np.errstate(invalid="ignore"):
+        # a kink: the two one-sided slopes differ by more than half their size
+        kink = np.abs(dp - dm) > 0.5 * np.maximum(np.abs(dp), np.abs(dm))
+        upwind = np.where(Tm <= Tp, dm, dp)
+    g = np.where(kink, upwind, centred)
+    g = np.where(np.isnan(dp), dm, g)
+    g = np.where(np.isnan(dm), dp, g)
+    return g
+
+
+def arrival_gradient(result: ReachResult) -> tuple[np.ndarray, np.ndarray]:
+    """``∇T`` at the cell centres, shapes (ny, nx); NaN where T is unknown."""
+    T = result.arrival
+    return _axis_gradient(T, 1, result.grid.dx), _axis_gradient(T, 0, result.grid.dy)
+
+
+class _Field:
+    """Bilinear interpolation of cell-centred fields that ignores NaN corners."""
+
+    def __init__(self, grid, *fields):
+        self.grid = grid
+        self.fields = fields
+
+    def __call__(self, x: float, y: float):
+        g = self.grid
+        fx = np.clip((x - g.x[0]) / g.dx - 0.5, 0.0, g.nx - 1.0)
+        fy = np.clip((y - g.y[0]) / g.dy - 0.5, 0.0, g.ny - 1.0)
+        i = min(int(fx), g.nx - 2)
+        j = min(int(fy), g.ny - 2)
+        tx, ty = fx - i, fy - j
+        w = np.array([(1 - tx) * (1 - ty), tx * (1 - ty), (1 - tx) * ty, tx * ty])
+        out = []
+        for f in self.fields:
+            v = np.array([f[j, i], f[j, i + 1], f[j + 1, i], f[j + 1, i + 1]])
+            ok = np.isfinite(v)
+            ws = w[ok].sum()
+            out.append(float(np.dot(w[ok], v[ok]) / ws) if ws > 1e-12 else np.nan)
+        return out
+
+
+def _ridge_branch(result: ReachResult, field: _Field, goal) -> tuple[np.ndarray | None, bool]:
+    """At a goal on a ridge of T, the normal of the earliest-reached side; (None, True) else."""
+    h = 0.75 * min(result.grid.dx, result.grid.dy)
+    best, normals = None, []
+    for ox, oy in ((h, 0), (-h, 0), (0, h), (0, -h)):
+        T, gx, gy = field(goal[0] + ox, goal[1] + oy)
+        if np.isfinite(T) and np.hypot(gx, gy) > 0:
+            n = np.array([gx, gy]) / np.hypot(gx, gy)
+            normals.append(n)
+            if best is None or T < best[0]:
+                best = (T, n)
+    if len(normals) < 2:
+        return None, True
+    spread = min(float(np.dot(a, b)) for a in normals for b in normals)
+    if spread < 0.5:  # normals more than 60° apart: two optimal routes meet here
+        return best[1], False
+    return None, True
+
+
+def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "vehicle",
+              step: float | None = None) -> Route:
+    """The time-optimal route from ``result.start`` to ``goal`` (Eq. 8)."""
+    grid, flow, F, disc = result.grid, result.flow, result.speed, result.disc
+    gx, gy = arrival_gradient(result)
+    field = _Field(grid, result.arrival, gx, gy)
+    # the straight small-time track is used over twice the start disc's time: the front is
+    # most curved there and its arrival times least accurate, while the track is exact for a
+    # current uniform near the start
+    t_disc = disc.t0 + 2.0 * disc.tau
+    if step is None:
+        vmax = flow.max_speed(result.t0, arrival_time) or 0.0
+        step = 0.5 * min(grid.dx, grid.dy) / (F + vmax)
+
+    def vel(p, t):
+        u, v = flow.velocity(np.array([p[0]]), np.array([p[1]]), t)
+        return np.array([float(u[0]), float(v[0])])
+
+    def normal(p, fallback):
+        _, ax, ay = field(p[0], p[1])
+        n = np.hypot(ax, ay)
+        if not np.isfinite(n) or n == 0.0:
+            return fallback
+        return np.array([ax, ay]) / n
+
+    first, unique = _ridge_branch(result, field, goal)
+    p = np.array(goal, dtype=float)
+    t = float(arrival_time)
+    n_prev = first if first is not None else normal(p, None)
+    if n_prev is None:
+        n_prev = np.array(goal) - np.array(result.start)
+        n_prev = n_prev / max(np.hypot(*n_prev), 1e-300)
+    ts, ps, hs = [t], [p.copy()], [float(np.arctan2(n_prev[1], n_prev[0]))]
+    forced = first
+    while t - step > t_disc:
+        def rhs(q, s, forced=forced):
+            n = forced if forced is not None else normal(q, n_prev)
+            return -(F * n + vel(q, s))
+
+        k1 = rhs(p, t)
+        forced = None
+        k2 = rhs(p + 0.5 * step * k1, t - 0.5 * step)
+        k3 = rhs(p + 0.5 * step * k2, t - 0.5 * step)
+        k4 = rhs(p + step * k3, t - step)
+        p = p + step / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+        t -= step
+        # project onto the isochrone T = t (Appendix A.2)
+        Tp, ax, ay = field(p[0], p[1])
+        g2 = ax * ax + ay * ay
+        if np.isfinite(Tp) and g2 > 0:
+            p = p - (Tp - t) * np.array([ax, ay]) / g2
+        p[0] = np.clip(p[0], grid.x[0], grid.x[1])
+        p[1] = np.clip(p[1], grid.y[0], grid.y[1])
+        n_prev = normal(p, n_prev)
+        ts.append(t)
+        ps.append(p.copy())
+        hs.append(float(np.arctan2(n_prev[1], n_prev[0])))
+    # inside the start disc: the exact small-time route, a straight ground track
+    start = np.asarray(result.start, dtype=float)
+    t_last, p_last = ts[-1], ps[-1]
+    head = disc.heading(p_last[0], p_last[1], t_last)
+    n_tail = max(2, int(np.ceil((t_last - result.t0) / step)))
+    for s in np.linspace(t_last, result.t0, n_tail + 1)[1:]:
+        frac = (s - result.t0) / (t_last - result.t0) if t_last > result.t0 else 0.0
+        ts.append(float(s))
+        ps.append(start + frac * (p_last - start))
+        hs.append(head)
+    t_arr = np.array(ts[::-1])
+    xy = np.array(ps[::-1])
+    heading = np.unwrap(np.array(hs[::-1]))
+    heading = (heading + np.pi) % (2 * np.pi) - np.pi
+    return Route(
+        t=t_arr, xy=xy, heading=heading, speed=F, start=tuple(result.start), goal=tuple(goal),
+        t0=result.t0, arrival_time=float(arrival_time), unique=unique, name=name,
+    )

@@ -1,0 +1,102 @@
+"""The Route: a time-optimal path with its heading schedule."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+__all__ = ["Route"]
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class Route:
+    """A vehicle's route: positions and headings over time.
+
+    Attributes
+    ----------
+    t : ndarray, shape (n,)
+        Times, increasing from ``t0`` to ``arrival_time``.
+    xy : ndarray, shape (n, 2)
+        Positions at ``t``.
+    heading : ndarray, shape (n,)
+        Heading (direction of the vehicle's own velocity relative to the water) at ``t``, in
+        radians counter-clockwise from +x.
+    speed : float
+        Speed through the water (the vehicle always goes at full speed on an optimal route).
+    start, goal : (float, float)
+    t0 : float
+        Release time.
+    arrival_time : float
+        Time the front reached the goal (the optimal arrival time).
+    miss_distance : float
+        Distance from the goal at ``arrival_time`` of the vehicle simulated open-loop with this
+        heading schedule in the flow (Eq. 1); NaN when not simulated.
+    unique : bool
+        False when the goal lies where two optimal routes meet (a ridge of the arrival-time
+        field); this route is then one of the optimal ones.
+    name : str
+    """
+
+    t: np.ndarray
+    xy: np.ndarray
+    heading: np.ndarray
+    speed: float
+    start: tuple[float, float]
+    goal: tuple[float, float]
+    t0: float
+    arrival_time: float
+    miss_distance: float = float("nan")
+    unique: bool = True
+    name: str = "vehicle"
+    info: dict = field(default_factory=dict)
+
+    @property
+    def duration(self) -> float:
+        """Travel time ``arrival_time - t0``."""
+        return float(self.arrival_time - self.t0)
+
+    @property
+    def length(self) -> float:
+        """Length of the path over ground."""
+        return float(np.sum(np.hypot(*np.diff(self.xy, axis=0).T)))
+
+    @property
+    def x(self) -> np.ndarray:
+        return self.xy[:, 0]
+
+    @property
+    def y(self) -> np.ndarray:
+        return self.xy[:, 1]
+
+    def heading_at(self, t) -> np.ndarray:
+        """Heading at times ``t`` (interpolating the unit heading vector linearly)."""
+        c = np.interp(t, self.t, np.cos(self.heading))
+        s = np.interp(t, self.t, np.sin(self.heading))
+        return np.arctan2(s, c)
+
+    def position_at(self, t) -> np.ndarray:
+        """Position at times ``t`` (linear between stored points), shape (..., 2)."""
+        t = np.asarray(t, dtype=float)
+        return np.stack([np.interp(t, self.t, self.xy[:, 0]), np.interp(t, self.t, self.xy[:, 1])], -1)
+
+    def summary(self) -> dict:
+        """A JSON-ready summary of this route."""
+        return {
+            "name": self.name,
+            "start": [float(v) for v in self.start],
+            "goal": [float(v) for v in self.goal],
+            "speed": float(self.speed),
+            "t0": float(self.t0),
+            "arrival_time": float(self.arrival_time),
+            "duration": self.duration,
+            "length": self.length,
+            "miss_distance": float(self.miss_distance),
+            "unique": bool(self.unique),
+        }
+
+    def __repr__(self) -> str:
+        return (
+            f"Route({self.name!r}, start={self.start}, goal={self.goal}, t0={self.t0:g}, "
+            f"arrival_time={self.arrival_time:.6g}, length={self.length:.6g}, n={self.t.size})"
+        )
