@@ -183,39 +183,64 @@ def reinitialise(buffers, cur, water, spans, dist, dx, dy, width):
     """Rebuild the band around the zero level of ``buffers[cur]``.
 
     ``buffers`` (nb, NY, NX): all level-set buffers, kept equal outside the band; ``water``
-    padded bool mask; ``dist`` padded scratch array filled with +inf (restored on return);
+    padded bool mask; ``dist`` padded scratch array filled with +inf (restored on return;
+    it holds squared distances, then ``-1 - distance`` for the cells listed);
     ``width`` the band half-width in length units. Returns ``(spans, inband)`` of the new band.
     """
     phi = buffers[cur]
     NY, NX = phi.shape
     seg = front_segments(phi, spans, dx, dy)
-    ri = int(np.ceil(width / dx)) + 1
-    rj = int(np.ceil(width / dy)) + 1
-    cap = max(16, seg.shape[0] * 8 + 16)
-    touched = np.empty((cap, 2), dtype=np.int64)
-    nt = 0
+    ri = int(np.ceil(width / dx))
+    rj = int(np.ceil(width / dy))
+    w2 = width * width
+    # pass 1: squared distance to the nearest segment, branch-free inside the boxes
     for s in range(seg.shape[0]):
         ax, ay, bx, by = seg[s, 0], seg[s, 1], seg[s, 2], seg[s, 3]
+        ex = bx - ax
+        ey = by - ay
+        ll = ex * ex + ey * ey
+        inv = 1.0 / ll if ll > 0.0 else 0.0
         # cell (J, I) has its centre at (I, J) * (dx, dy) in these coordinates
         i0 = max(int(np.floor(min(ax, bx) / dx)) - ri, 0)
         i1 = min(int(np.ceil(max(ax, bx) / dx)) + ri, NX - 1)
         j0 = max(int(np.floor(min(ay, by) / dy)) - rj, 0)
         j1 = min(int(np.ceil(max(ay, by) / dy)) + rj, NY - 1)
         for J in range(j0, j1 + 1):
+            py = J * dy - ay
             for I in range(i0, i1 + 1):
-                if not water[J, I]:
-                    continue
-                d = _seg_dist(I * dx, J * dy, ax, ay, bx, by)
-                if d < dist[J, I]:
-                    if dist[J, I] == np.inf:
-                        if nt == touched.shape[0]:
-                            grown = np.empty((2 * nt, 2), dtype=np.int64)
-                            grown[:nt] = touched[:nt]
-                            touched = grown
-                        touched[nt, 0] = J
-                        touched[nt, 1] = I
-                        nt += 1
-                    dist[J, I] = d
+                px = I * dx - ax
+                t = min(max((px * ex + py * ey) * inv, 0.0), 1.0)
+                qx = px - t * ex
+                qy = py - t * ey
+                d2 = qx * qx + qy * qy
+                if d2 < dist[J, I]:
+                    dist[J, I] = d2
+    # pass 2: the cells within width of the front, each once
+    cap = max(16, seg.shape[0] * 8 + 16)
+    touched = np.empty((cap, 2), dtype=np.int64)
+    nt = 0
+    for s in range(seg.shape[0]):
+        ax, ay, bx, by = seg[s, 0], seg[s, 1], seg[s, 2], seg[s, 3]
+        i0 = max(int(np.floor(min(ax, bx) / dx)) - ri, 0)
+        i1 = min(int(np.ceil(max(ax, bx) / dx)) + ri, NX - 1)
+        j0 = max(int(np.floor(min(ay, by) / dy)) - rj, 0)
+        j1 = min(int(np.ceil(max(ay, by) / dy)) + rj, NY - 1)
+        for J in range(j0, j1 + 1):
+            for I in range(i0, i1 + 1):
+                d2 = dist[J, I]
+                if d2 < 0.0:
+                    continue  # listed already
+                if d2 < w2 and water[J, I]:
+                    if nt == touched.shape[0]:
+                        grown = np.empty((2 * nt, 2), dtype=np.int64)
+                        grown[:nt] = touched[:nt]
+                        touched = grown
+                    touched[nt, 0] = J
+                    touched[nt, 1] = I
+                    nt += 1
+                    dist[J, I] = -1.0 - np.sqrt(d2)  # marks "listed", keeps the distance
+                else:
+                    dist[J, I] = np.inf
     nbuf = buffers.shape[0]
     # cells at the corners of a block the front crosses keep their values: the zero level stays
     # exactly where the scheme put it (replacing them by the distance to the chords would move a
@@ -249,7 +274,7 @@ def reinitialise(buffers, cur, water, spans, dist, dx, dy, width):
     for k in range(nt):
         J = touched[k, 0]
         I = touched[k, 1]
-        d = dist[J, I]
+        d = -1.0 - dist[J, I]
         dist[J, I] = np.inf
         if d < width:
             if not keep[J, I]:

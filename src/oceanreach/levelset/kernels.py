@@ -201,7 +201,7 @@ def advect_mc(src, base, out, spans, h, uf, vf, idx, idy, a, b):
 
 @_jit
 def interpolate_faces(stack_u, stack_v, slots, weights, uf, vf, spans):
-    """``uf, vf = Σ_q weights[q] · stack[slots[q]]`` on the faces of the band cells (time
+    """``uf, vf = Σ_q weights[q] · stack[..., slots[q]]`` on the faces of the band cells (time
     interpolation between knot snapshots)."""
     m = slots.shape[0]
     for k in range(spans.shape[0]):
@@ -211,14 +211,14 @@ def interpolate_faces(stack_u, stack_v, slots, weights, uf, vf, spans):
         for I in range(I0, I1 + 1):
             acc = 0.0
             for q in range(m):
-                acc += weights[q] * stack_u[slots[q], J, I]
+                acc += weights[q] * stack_u[J, I, slots[q]]
             uf[J, I] = acc
         for I in range(I0, I1):
             acc_s = 0.0
             acc_n = 0.0
             for q in range(m):
-                acc_s += weights[q] * stack_v[slots[q], J, I]
-                acc_n += weights[q] * stack_v[slots[q], J + 1, I]
+                acc_s += weights[q] * stack_v[J, I, slots[q]]
+                acc_n += weights[q] * stack_v[J + 1, I, slots[q]]
             vf[J, I] = acc_s
             vf[J + 1, I] = acc_n
 

@@ -49,7 +49,7 @@ class Settings:
     advection: AdvectionScheme = MC
     integrator: TimeIntegrator = RK2
     cfl: float = 0.5
-    band_width: float = 8.0
+    band_width: float = 12.0
     start_radius: float = 3.0
     flow_tolerance: float = 1e-5
 

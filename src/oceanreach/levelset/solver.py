@@ -155,8 +155,8 @@ def reach(
     goal_blocks = [_goal_block(grid, gpt) for gpt in goals]
 
     sampler = FlowSampler(flow, grid, tolerance=settings.flow_tolerance)
-    uf = np.zeros_like(sampler.stack_u[0])
-    vf = np.zeros_like(sampler.stack_v[0])
+    uf = np.zeros(sampler.stack_u.shape[:2])
+    vf = np.zeros(sampler.stack_v.shape[:2])
     normal = settings.normal.kernel
     advect = settings.advection.kernel
     stages = settings.integrator.stages

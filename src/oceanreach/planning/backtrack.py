@@ -25,6 +25,7 @@ from oceanreach.planning.route import Route
 __all__ = ["arrival_gradient", "backtrack"]
 
 
+
 def _axis_gradient(T: np.ndarray, axis: int, h: float) -> np.ndarray:
     """Derivative of T along one axis: centred where smooth, one-sided towards the smaller
     (upwind) neighbour at kinks and next to unreached or land cells."""
@@ -104,10 +105,7 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
     grid, flow, F, disc = result.grid, result.flow, result.speed, result.disc
     gx, gy = arrival_gradient(result)
     field = _Field(grid, result.arrival, gx, gy)
-    # the straight small-time track is used over twice the start disc's time: the front is
-    # most curved there and its arrival times least accurate, while the track is exact for a
-    # current uniform near the start
-    t_disc = disc.t0 + 2.0 * disc.tau
+    t_disc = disc.t0 + disc.tau
     if step is None:
         vmax = flow.max_speed(result.t0, arrival_time) or 0.0
         step = 0.5 * min(grid.dx, grid.dy) / (F + vmax)
@@ -130,10 +128,10 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
     if n_prev is None:
         n_prev = np.array(goal) - np.array(result.start)
         n_prev = n_prev / max(np.hypot(*n_prev), 1e-300)
-    ts, ps, hs = [t], [p.copy()], [float(np.arctan2(n_prev[1], n_prev[0]))]
+    ts, ps = [t], [p.copy()]
     forced = first
     while t - step > t_disc:
-        def rhs(q, s, forced=forced):
+        def rhs(q, s, forced=forced, n_prev=n_prev):
             n = forced if forced is not None else normal(q, n_prev)
             return -(F * n + vel(q, s))
 
@@ -154,7 +152,6 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
         n_prev = normal(p, n_prev)
         ts.append(t)
         ps.append(p.copy())
-        hs.append(float(np.arctan2(n_prev[1], n_prev[0])))
     # inside the start disc: the exact small-time route, a straight ground track
     start = np.asarray(result.start, dtype=float)
     t_last, p_last = ts[-1], ps[-1]
@@ -164,11 +161,15 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
         frac = (s - result.t0) / (t_last - result.t0) if t_last > result.t0 else 0.0
         ts.append(float(s))
         ps.append(start + frac * (p_last - start))
-        hs.append(head)
     t_arr = np.array(ts[::-1])
     xy = np.array(ps[::-1])
-    heading = np.unwrap(np.array(hs[::-1]))
-    heading = (heading + np.pi) % (2 * np.pi) - np.pi
+    # the reported headings are those that make the stored track consistent with Eq. (1):
+    # ĥ = (dX/dt − V)/|…| (second-order differences); inside the start disc, the exact one
+    n_disc = n_tail + 1
+    ground = np.gradient(xy, t_arr, axis=0)
+    rel = np.array([ground[k] - vel(xy[k], t_arr[k]) for k in range(t_arr.size)])
+    heading = np.arctan2(rel[:, 1], rel[:, 0])
+    heading[:n_disc] = head
     return Route(
         t=t_arr, xy=xy, heading=heading, speed=F, start=tuple(result.start), goal=tuple(goal),
         t0=result.t0, arrival_time=float(arrival_time), unique=unique, name=name,
