@@ -1,0 +1,27 @@
+"""Plots of flows, reachability fronts, arrival times and routes (matplotlib).
+
+Import it explicitly (``from oceanreach import viz``); the core package never imports it, so
+planning works without a plotting backend.
+"""
+
+from oceanreach.viz.plots import (
+    ROUTE_COLORS,
+    plot_arrival_time,
+    plot_flow,
+    plot_fronts,
+    plot_land,
+    plot_plan,
+    plot_route,
+    save_figure,
+)
+
+__all__ = [
+    "ROUTE_COLORS",
+    "plot_arrival_time",
+    "plot_flow",
+    "plot_fronts",
+    "plot_land",
+    "plot_plan",
+    "plot_route",
+    "save_figure",
+]

@@ -1,0 +1,520 @@
+"""Matplotlib plots of flows, reachability fronts, arrival times and routes.
+
+Every ``plot_*`` function takes ``ax=None`` (a new figure is made when it is None), draws into
+the axes and returns them, so the plots compose::
+
+    ax = plot_flow(flow, grid, t=0.0)
+    plot_fronts(result, [1, 2, 3], ax=ax)
+    plot_route(route, ax=ax)
+
+:func:`plot_plan` draws the usual composite; :func:`save_figure` writes a figure atomically.
+Only this subpackage imports matplotlib; the core of :mod:`oceanreach` never imports it.
+"""
+
+from __future__ import annotations
+
+import os
+import secrets
+import warnings
+from pathlib import Path
+
+import matplotlib.patheffects as path_effects
+import numpy as np
+from matplotlib.colors import ListedColormap
+from matplotlib.contour import ContourSet
+from matplotlib.lines import Line2D
+
+with warnings.catch_warnings():
+    # cmocean 3.0 builds its maps with ListedColormap(..., N=...), deprecated in matplotlib 3.11
+    warnings.filterwarnings("ignore", message="Passing 'N' to ListedColormap",
+                            category=DeprecationWarning)
+    import cmocean
+
+__all__ = [
+    "ROUTE_COLORS",
+    "plot_arrival_time",
+    "plot_flow",
+    "plot_fronts",
+    "plot_land",
+    "plot_plan",
+    "plot_route",
+    "save_figure",
+]
+
+#: Colours given to successive routes drawn on one axes. They avoid the greens and yellows of
+#: ``cmocean.cm.speed`` so that routes stand out over a current-speed map.
+ROUTE_COLORS = (
+    "#d62728",  # red
+    "#1f4eb4",  # blue
+    "#9d33c4",  # purple
+    "#ff7f0e",  # orange
+    "#e7298a",  # magenta
+    "#00a5c8",  # cyan
+    "#8c564b",  # brown
+    "#4d4d4d",  # dark grey
+)
+
+LAND_COLOR = "0.82"
+_ROUTE_GID = "oceanreach-route"
+_FRONT_GID = "oceanreach-fronts"
+
+
+# ---------------------------------------------------------------------------- helpers
+def _axes(ax, grid=None):
+    """Return ``ax``, or the axes of a new figure sized to the grid's aspect ratio."""
+    if ax is not None:
+        return ax
+    import matplotlib.pyplot as plt
+
+    width = 9.0
+    if grid is None:
+        height = 4.5
+    else:
+        ratio = (grid.y[1] - grid.y[0]) / (grid.x[1] - grid.x[0])
+        height = float(np.clip(0.85 * width * ratio + 0.9, 3.0, 10.0))
+    _, ax = plt.subplots(figsize=(width, height))
+    return ax
+
+
+def _frame(ax, grid) -> None:
+    """Equal aspect, the grid's extent and x/y labels."""
+    ax.set_xlim(*grid.x)
+    ax.set_ylim(*grid.y)
+    ax.set_aspect("equal")
+    if not ax.get_xlabel():
+        ax.set_xlabel("x")
+    if not ax.get_ylabel():
+        ax.set_ylabel("y")
+
+
+def _colorbar(ax, mappable, label: str):
+    """A colour bar beside ``ax`` exactly as tall as the drawn axes (also at equal aspect)."""
+    cax = ax.inset_axes([1.02, 0.0, 0.025, 1.0])
+    cbar = ax.figure.colorbar(mappable, cax=cax)
+    cbar.set_label(label)
+    return cbar
+
+
+def _fmt(t: float) -> str:
+    return f"{float(t):.4g}"
+
+
+def _halo(width: float, color: str = "white", alpha: float = 0.9) -> list:
+    return [path_effects.Stroke(linewidth=width, foreground=color, alpha=alpha),
+            path_effects.Normal()]
+
+
+def _lightened(cmap, amount: float):
+    """``cmap`` mixed with white: ``amount`` 0 leaves it, 1 makes it white."""
+    import matplotlib as mpl
+
+    cmap = mpl.colormaps[cmap] if isinstance(cmap, str) else cmap
+    amount = float(np.clip(amount, 0.0, 1.0))
+    colors = cmap(np.linspace(0.0, 1.0, 256))
+    colors[:, :3] = colors[:, :3] * (1.0 - amount) + amount
+    return ListedColormap(colors, name=f"{cmap.name}_light")
+
+
+def _speed_units(flow) -> str | None:
+    for name in ("units", "speed_units"):
+        units = getattr(flow, name, None)
+        if isinstance(units, str) and units.strip():
+            return units.strip()
+    return None
+
+
+def _nice_step(span: float, n: int) -> float:
+    """The round number (1, 2, 2.5 or 5 times a power of ten) nearest to ``span / n``."""
+    raw = span / n
+    exp = np.floor(np.log10(raw))
+    candidates = np.array([1.0, 2.0, 2.5, 5.0, 10.0]) * 10.0**exp
+    return float(candidates[np.argmin(np.abs(np.log(candidates / raw)))])
+
+
+def _default_times(result, routes, n: int = 6) -> np.ndarray:
+    """About ``n`` evenly spaced front times at a round step, from t0 up to the last arrival."""
+    t0 = float(result.t0)
+    arrivals = [float(r.arrival_time) for r in routes if np.isfinite(r.arrival_time)]
+    arrivals += [float(t) for t in result.goal_times if t is not None and np.isfinite(t)]
+    t_last = max(arrivals) if arrivals else float(np.nanmax(result.arrival))
+    t_last = min(t_last, float(result.t_end))
+    span = t_last - t0
+    if not span > 0:
+        return np.array([t_last])
+    step = _nice_step(span, n)
+    k = np.arange(1, int(np.floor(span / step * (1 + 1e-9))) + 1)
+    return t0 + step * k
+
+
+def _describe_times(times: np.ndarray) -> str:
+    if times.size == 0:
+        return ""
+    if times.size >= 3:
+        d = np.diff(times)
+        if np.allclose(d, d[0], rtol=1e-6, atol=0):
+            return f"fronts every {_fmt(d[0])}"
+    return "fronts at t = " + ", ".join(_fmt(t) for t in times)
+
+
+# ---------------------------------------------------------------------------- land & flow
+def plot_land(grid, ax=None, color=LAND_COLOR):
+    """Draw the land cells of a grid in light grey.
+
+    Parameters
+    ----------
+    grid : oceanreach.Grid
+        The planning grid; nothing is drawn when ``grid.land`` is None.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; a new figure is made when None.
+    color : color, optional
+        Fill colour of the land cells.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn into.
+    """
+    ax = _axes(ax, grid)
+    if grid.land is not None and np.any(grid.land):
+        land = np.ma.masked_where(~grid.land, np.ones(grid.land.shape))
+        ax.pcolormesh(grid.xf, grid.yf, land, cmap=ListedColormap([color]), vmin=0, vmax=1,
+                      shading="flat", zorder=2.5, rasterized=True, label="land")
+    _frame(ax, grid)
+    return ax
+
+
+def plot_flow(flow, grid, t, ax=None, streamlines=True, cmap=cmocean.cm.speed, colorbar=True,
+              lighten=0.0):
+    """Draw the current speed ``|V|`` at time ``t``, with streamlines or arrows and land.
+
+    Parameters
+    ----------
+    flow : oceanreach.flows.Flow
+        The current; sampled at the cell centres of ``grid``.
+    grid : oceanreach.Grid
+        The planning grid.
+    t : float
+        Time at which the flow is drawn.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; a new figure is made when None.
+    streamlines : bool, optional
+        Draw streamlines of the instantaneous flow (True) or arrows on a coarse lattice (False).
+    cmap : matplotlib colormap, optional
+        Colour map of the speed; a perceptually uniform cmocean map by default.
+    colorbar : bool, optional
+        Add a colour bar labelled "current speed" with the flow's ``units`` (or
+        ``speed_units``) attribute, or "(flow units)" when it has neither.
+    lighten : float, optional
+        Fraction (0 to 1) of white mixed into the colour map; a paler map lets lines drawn
+        over it read better.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn into.
+    """
+    ax = _axes(ax, grid)
+    if lighten:
+        cmap = _lightened(cmap, lighten)
+    X, Y = np.meshgrid(grid.xc, grid.yc)
+    u, v = flow.velocity(X, Y, float(t))
+    shape = (grid.ny, grid.nx)
+    u = np.array(np.broadcast_to(np.asarray(u, dtype=float), shape))
+    v = np.array(np.broadcast_to(np.asarray(v, dtype=float), shape))
+    invalid = ~(np.isfinite(u) & np.isfinite(v)) | ~grid.water
+    speed = np.ma.masked_where(invalid, np.hypot(u, v))
+    if np.any(invalid):
+        mesh = ax.pcolormesh(grid.xf, grid.yf, speed, cmap=cmap, shading="flat", zorder=1,
+                             rasterized=True)
+    else:  # smooth between the cell centres; edge values repeated out to the domain edges
+        xe = np.concatenate([[grid.x[0]], grid.xc, [grid.x[1]]])
+        ye = np.concatenate([[grid.y[0]], grid.yc, [grid.y[1]]])
+        mesh = ax.pcolormesh(xe, ye, np.pad(speed.filled(), 1, mode="edge"), cmap=cmap,
+                             shading="gouraud", zorder=1, rasterized=True)
+    mesh.set_gid("oceanreach-flow-speed")
+    u0 = np.where(invalid, 0.0, u)
+    v0 = np.where(invalid, 0.0, v)
+    if np.any(~invalid):
+        if streamlines:
+            ax.streamplot(grid.xc, grid.yc, u0, v0, color="0.3", linewidth=0.4,
+                          arrowsize=0.6, density=1.1, zorder=1.5)
+        else:
+            step_x = max(1, grid.nx // 24)
+            step_y = max(1, grid.ny // max(1, round(24 * grid.ny / grid.nx)))
+            sl = (slice(step_y // 2, None, step_y), slice(step_x // 2, None, step_x))
+            ax.quiver(X[sl], Y[sl], u0[sl], v0[sl], color="0.15", zorder=1.5, width=0.002,
+                      angles="xy", pivot="middle")
+    plot_land(grid, ax=ax)
+    if colorbar:
+        units = _speed_units(flow)
+        _colorbar(ax, mesh, f"current speed ({units})" if units else "current speed (flow units)")
+    _frame(ax, grid)
+    return ax
+
+
+# ---------------------------------------------------------------------------- fronts & arrival
+def plot_fronts(result, times, ax=None, color="black", linewidth=0.8, labels=True, halo=True):
+    """Draw the reachability fronts ``T(x) = t`` at the given times, labelled inline.
+
+    Parameters
+    ----------
+    result : oceanreach.ReachResult
+        The forward solve.
+    times : float or sequence of float
+        Times of the fronts, no later than ``result.t_end``.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; a new figure is made when None.
+    color : color, optional
+        Line colour; black (with a thin white halo) reads over the cmocean speed map.
+    linewidth : float, optional
+        Line width in points.
+    labels : bool, optional
+        Label each front with its time along the line.
+    halo : bool, optional
+        Draw a thin white outline under the lines so they stay visible on dark backgrounds.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn into. The fronts are one :class:`~matplotlib.contour.ContourSet` whose
+        ``levels`` are the times (gid ``"oceanreach-fronts"``).
+    """
+    ax = _axes(ax, result.grid)
+    times = np.unique(np.atleast_1d(np.asarray(times, dtype=float)))
+    if times.size:
+        lines = result.fronts(times)
+        allsegs = [[np.asarray(seg, dtype=float) for seg in level if len(seg) >= 2]
+                   for level in lines]
+        cs = ContourSet(ax, times, allsegs, colors=[color], linewidths=linewidth, zorder=3)
+        cs.set_gid(_FRONT_GID)
+        if halo:
+            cs.set_path_effects(_halo(linewidth + 1.6, alpha=0.75))
+        if labels and any(allsegs):
+            texts = ax.clabel(cs, fmt=lambda t: f"t={_fmt(t)}", fontsize=8, inline=True,
+                              inline_spacing=2)
+            for text in texts:
+                text.set_color(color)
+                if halo:
+                    text.set_path_effects(_halo(2.0, alpha=0.85))
+    _frame(ax, result.grid)
+    return ax
+
+
+def plot_arrival_time(result, ax=None, cmap=cmocean.cm.thermal, levels=20, colorbar=True):
+    """Draw the first-arrival-time field as filled contours with a colour bar.
+
+    Parameters
+    ----------
+    result : oceanreach.ReachResult
+        The forward solve; cells never reached (NaN) are left blank, land is grey.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; a new figure is made when None.
+    cmap : matplotlib colormap, optional
+        Colour map of the arrival time.
+    levels : int or sequence of float, optional
+        Number of contour levels, or the levels themselves.
+    colorbar : bool, optional
+        Add a colour bar labelled "arrival time" (with the flow's ``time_units`` if it has
+        that attribute).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn into.
+    """
+    grid = result.grid
+    ax = _axes(ax, grid)
+    T = np.ma.masked_invalid(np.asarray(result.arrival, dtype=float))
+    if T.count() >= 2 and np.ptp(T.compressed()) > 0:
+        # values at the cell centres, the edge ones repeated out to the domain edges
+        xe = np.concatenate([[grid.x[0]], grid.xc, [grid.x[1]]])
+        ye = np.concatenate([[grid.y[0]], grid.yc, [grid.y[1]]])
+        Te = np.ma.masked_invalid(np.pad(T.filled(np.nan), 1, mode="edge"))
+        cs = ax.contourf(xe, ye, Te, levels=levels, cmap=cmap, zorder=1)
+        if colorbar:
+            units = getattr(result.flow, "time_units", None)
+            _colorbar(ax, cs, f"arrival time ({units})" if units else "arrival time")
+    ax.plot(*result.start, marker="o", ms=7, mfc="white", mec="black", ls="none", zorder=5)
+    plot_land(grid, ax=ax)
+    _frame(ax, grid)
+    return ax
+
+
+# ---------------------------------------------------------------------------- routes
+def plot_route(route, ax=None, color=None, label=None, markers=True, heading_every=None):
+    """Draw a route: its path, a start marker (circle) and a goal marker (star).
+
+    Parameters
+    ----------
+    route : oceanreach.Route
+        The route to draw.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; a new figure is made when None.
+    color : color, optional
+        Colour of the route; by default the next of :data:`ROUTE_COLORS` not yet used by a
+        route on these axes, so that each vehicle gets its own colour.
+    label : str, optional
+        Legend label; by default the route's name and arrival time.
+    markers : bool, optional
+        Draw the start (circle) and goal (star) markers.
+    heading_every : int, optional
+        Draw an arrow of the vehicle's heading (its velocity through the water) at every
+        ``heading_every``-th point of the route.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn into. The path is a :class:`~matplotlib.lines.Line2D` with gid
+        ``"oceanreach-route"``.
+    """
+    ax = _axes(ax)
+    if color is None:
+        n = sum(1 for line in ax.get_lines() if line.get_gid() == _ROUTE_GID)
+        color = ROUTE_COLORS[n % len(ROUTE_COLORS)]
+    if label is None:
+        label = f"{route.name} (arrives t = {_fmt(route.arrival_time)})"
+    xy = np.asarray(route.xy, dtype=float)
+    (line,) = ax.plot(xy[:, 0], xy[:, 1], color=color, lw=2.0, label=label, zorder=4,
+                      solid_capstyle="round", path_effects=_halo(3.6))
+    line.set_gid(_ROUTE_GID)
+    if markers:
+        ax.plot(*route.start, marker="o", ms=8, mfc="white", mec=color, mew=2.0, ls="none",
+                zorder=5, gid="oceanreach-start")
+        ax.plot(*route.goal, marker="*", ms=15, mfc=color, mec="black", mew=0.8, ls="none",
+                zorder=5, gid="oceanreach-goal")
+    if heading_every:
+        k = max(1, int(heading_every))
+        idx = np.arange(0, len(xy), k)
+        h = np.asarray(route.heading, dtype=float)[idx]
+        ax.quiver(xy[idx, 0], xy[idx, 1], np.cos(h), np.sin(h), color=color, zorder=4.5,
+                  angles="xy", pivot="tail", width=0.003, scale=30, headwidth=4,
+                  gid="oceanreach-heading")
+    return ax
+
+
+# ---------------------------------------------------------------------------- composite
+def plot_plan(result, routes, times=None, ax=None, title=None, flow_time=None, streamlines=True):
+    """The composite: current speed, reachability fronts, routes and their start/goal markers.
+
+    Parameters
+    ----------
+    result : oceanreach.ReachResult
+        The forward solve shared by the routes (``routes[0].info["reach"]``).
+    routes : Route or sequence of Route
+        Routes to draw, one colour each.
+    times : sequence of float, optional
+        Times of the fronts. By default about six evenly spaced times at a round step
+        (1, 2, 2.5 or 5 times a power of ten) after ``t0`` up to the last arrival.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; a new figure is made when None.
+    title : str, optional
+        Title; by default it says what is drawn and when, e.g.
+        "Time-optimal routes, F = 0.2, release t0 = 0; fronts every 1".
+    flow_time : float or "middle", optional
+        Time of the current drawn: ``result.t0`` by default, or "middle" for half-way between
+        ``t0`` and the last front.
+    streamlines : bool, optional
+        Streamlines (True) or arrows (False) for the current.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn into.
+    """
+    from oceanreach.planning.route import Route
+
+    if isinstance(routes, Route):
+        routes = [routes]
+    routes = list(routes)
+    grid = result.grid
+    ax = _axes(ax, grid)
+    times = (_default_times(result, routes) if times is None
+             else np.unique(np.atleast_1d(np.asarray(times, dtype=float))))
+    t0 = float(result.t0)
+    if flow_time is None:
+        tf = t0
+    elif isinstance(flow_time, str):
+        if flow_time != "middle":
+            raise ValueError(f"flow_time = {flow_time!r}: give a time or 'middle'")
+        tf = 0.5 * (t0 + float(times.max() if times.size else t0))
+    else:
+        tf = float(flow_time)
+
+    plot_flow(result.flow, grid, tf, ax=ax, streamlines=streamlines, lighten=0.25)
+    if times.size:
+        plot_fronts(result, times, ax=ax)
+    for k, route in enumerate(routes):
+        plot_route(route, ax=ax, color=ROUTE_COLORS[k % len(ROUTE_COLORS)])
+
+    if title is None:
+        parts = [f"Time-optimal routes, F = {_fmt(result.speed)}, release t0 = {_fmt(t0)}"]
+        when = _describe_times(times)
+        if when:
+            parts.append(when)
+        if getattr(result.flow, "steady", False):
+            parts.append("steady current")
+        else:
+            parts.append(f"current at t = {_fmt(tf)}")
+        title = parts[0] + "; " + "; ".join(parts[1:])
+    ax.set_title(title, fontsize=11)
+
+    handles = [line for line in ax.get_lines() if line.get_gid() == _ROUTE_GID]
+    if routes:
+        handles += [
+            Line2D([], [], marker="o", ms=7, mfc="white", mec="black", mew=1.5, ls="none",
+                   label="start"),
+            Line2D([], [], marker="*", ms=12, mfc="0.5", mec="black", mew=0.8, ls="none",
+                   label="goal"),
+        ]
+    if times.size:
+        handles.append(Line2D([], [], color="black", lw=0.8, label="front (labelled with its time)"))
+    if handles:
+        ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.12),
+                  ncol=min(len(handles), 4), fontsize=8, frameon=False)
+    _frame(ax, grid)
+    return ax
+
+
+# ---------------------------------------------------------------------------- output
+def save_figure(fig, path, dpi=150, **savefig_kwargs):
+    """Write a figure atomically: to a temporary file in the same folder, then rename it.
+
+    A crash while writing leaves no half-written file at ``path`` (an older file there stays
+    intact). The parent folder is created when missing.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure or matplotlib.axes.Axes
+        The figure to write (an Axes stands for its figure).
+    path : str or os.PathLike
+        Destination; its suffix picks the format (``.png`` when it has none).
+    dpi : float, optional
+        Resolution of raster formats.
+    **savefig_kwargs
+        Passed on to :meth:`matplotlib.figure.Figure.savefig` (``bbox_inches="tight"`` unless
+        given).
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+    """
+    fig = getattr(fig, "figure", fig) if not hasattr(fig, "savefig") else fig
+    path = Path(os.fspath(path))
+    fmt = savefig_kwargs.pop("format", None) or (path.suffix[1:].lower() or "png")
+    savefig_kwargs.setdefault("bbox_inches", "tight")
+    folder = path.parent
+    folder.mkdir(parents=True, exist_ok=True)
+    tmp = folder / f".{path.name}.{os.getpid()}.{secrets.token_hex(4)}.tmp"
+    try:
+        # os.open with 0o666 lets the umask set the permissions, as for an ordinary file
+        fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+        with os.fdopen(fd, "wb") as fh:
+            fig.savefig(fh, format=fmt, dpi=dpi, **savefig_kwargs)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    return path
