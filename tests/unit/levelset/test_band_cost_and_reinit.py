@@ -47,6 +47,7 @@ def test_reinitialisation_gives_the_signed_distance_and_keeps_the_front():
     dist = np.full(water.shape, np.inf)
     spans2, inband = band.reinitialise(buffers, 0, water, spans, dist, h, h, width)
     assert np.isinf(dist).all()  # scratch restored
+    assert int(np.sum(spans2[:, 2] - spans2[:, 1])) == int(inband.sum())
     new = buffers[0, GHOST:-GHOST, GHOST:-GHOST]
     cells = inband[GHOST:-GHOST, GHOST:-GHOST]
     exact = r - R
