@@ -1,0 +1,98 @@
+"""reach() in a steady uniform current |V| < F against the exact arrival-time field.
+
+Exact solution. With V = (a, b) constant, a heading ĥ held from the start s gives
+x(τ) = s + V τ + F τ ĥ, so the set reachable at τ is the disc |x − s − V τ| ≤ F τ and the first
+arrival time at x is the least τ > 0 with |d − V τ| = F τ, d = x − s. Squaring,
+
+    (F² − |V|²) τ² + 2 (d·V) τ − |d|² = 0   ⇒   τ = (−d·V + sqrt((d·V)² + (F² − |V|²)|d|²)) / (F² − |V|²),
+
+the only positive root when |V| < F (the product of the roots is −|d|²/(F² − |V|²) < 0).
+"""
+
+import numpy as np
+import pytest
+
+import oceanreach as orc
+
+F = 1.0
+A, B = 0.3, 0.2  # |V| = 0.36 < F
+START = (0.25, 0.3)
+GOAL = (0.8, 0.75)
+N = 101  # h = 1/101 ≈ 0.0099
+
+
+def exact_T(dx, dy, a=A, b=B, speed=F):
+    """Least positive root of (F² − |V|²) τ² + 2 (d·V) τ − |d|² = 0 (module docstring)."""
+    qa = speed * speed - a * a - b * b
+    qb = dx * a + dy * b
+    qc = dx * dx + dy * dy
+    return (-qb + np.sqrt(qb * qb + qa * qc)) / qa
+
+
+T_GOAL = float(exact_T(GOAL[0] - START[0], GOAL[1] - START[1]))  # 0.523211...
+
+# Measured (commit aeeb6fe, N = 101) per preset:
+#   field: max |T − T_exact| over reached cells more than 5 cells from the start,
+#   goal:  |T_goal − T_exact(goal)|.
+# Tolerances are 1.5× these (the schemes are rebuild-limited to about first order here,
+# see tests/convergence/test_order.py; the field maximum sits in the cells next to the domain
+# boundary, where the boundary faces carry no current).
+MEASURED = {
+    "fast": {"field": 1.82e-2, "goal": 7.98e-3},
+    "default": {"field": 3.39e-3, "goal": 5.93e-4},
+    "accurate": {"field": 2.58e-3, "goal": 7.22e-5},
+}
+
+
+@pytest.fixture(scope="module", params=sorted(MEASURED))
+def solved(request):
+    grid = orc.Grid(x=(0, 1), y=(0, 1), shape=(N, N))
+    res = orc.reach(orc.flows.Uniform(u=A, v=B), grid, start=START, goals=[GOAL], speed=F,
+                    settings=orc.Settings.preset(request.param))
+    X, Y = np.meshgrid(grid.xc, grid.yc)
+    return request.param, grid, res, X, Y, exact_T(X - START[0], Y - START[1])
+
+
+def test_goal_arrival_time_matches_quadratic_root(solved):
+    preset, _grid, res, *_ = solved
+    err = abs(res.goal_times[0] - T_GOAL)
+    print(f"[{preset}] goal arrival error {err:.3e} (T_exact = {T_GOAL:.6f})")
+    assert err <= 1.5 * MEASURED[preset]["goal"]
+
+
+def test_arrival_field_matches_quadratic_root_away_from_start(solved):
+    preset, grid, res, X, Y, Te = solved
+    h = grid.dx
+    far = np.hypot(X - START[0], Y - START[1]) > 5 * h
+    reached = np.isfinite(res.arrival)
+    err = np.abs(res.arrival - Te)[reached & far]
+    print(f"[{preset}] field: {err.size} cells, max error {err.max():.3e}, mean {err.mean():.3e}")
+    assert err.size > 0.5 * N * N  # the front covered a large part of the domain (≈ 8000 cells)
+    assert err.max() <= 1.5 * MEASURED[preset]["field"]
+
+
+def test_reached_set_is_the_exact_sublevel_set(solved):
+    """Every cell with T_exact clearly before the goal time is reached; none clearly after the
+    end of the solve is. "Clearly": by twice the measured field error of the preset."""
+    preset, _grid, res, _X, _Y, Te = solved
+    margin = 2.0 * MEASURED[preset]["field"]
+    reached = np.isfinite(res.arrival)
+    assert reached[Te <= T_GOAL - margin].all()
+    assert not reached[Te >= res.t_end + margin].any()
+    # the solve stopped soon after the goal was reached, not at the default t_max
+    assert res.stats["stop"] == "goals reached"
+    assert res.t_end < T_GOAL + 0.1
+
+
+def test_start_disc_is_exact_small_time_set(solved):
+    """The start disc is centred on the drifted start s + V τ with radius F τ (exact for a
+    uniform current), and its arrival times are the exact ones."""
+    _preset, grid, res, X, Y, Te = solved
+    d = res.disc
+    assert d.radius == pytest.approx(F * d.tau, rel=1e-14)
+    assert d.radius == pytest.approx(3.0 * grid.dx, rel=1e-14)  # Settings.start_radius = 3 cells
+    # RK4 of a constant field is exact up to round-off
+    assert d.centre == pytest.approx((START[0] + A * d.tau, START[1] + B * d.tau), abs=1e-14)
+    inside = np.hypot(X - d.centre[0], Y - d.centre[1]) <= d.radius
+    assert inside.sum() >= 20
+    np.testing.assert_allclose(res.arrival[inside], Te[inside], rtol=0, atol=1e-13)
