@@ -35,8 +35,9 @@ T_GOAL = float(exact_T(GOAL[0] - START[0], GOAL[1] - START[1]))  # 0.523211...
 #   field: max |T − T_exact| over reached cells more than 5 cells from the start,
 #   goal:  |T_goal − T_exact(goal)|.
 # Tolerances are 1.5× these (the schemes are rebuild-limited to about first order here,
-# see tests/convergence/test_order.py; the field maximum sits in the cells next to the domain
-# boundary, where the boundary faces carry no current).
+# see tests/convergence/test_order.py). For "default" and "accurate" the field maximum sits
+# within 2 cells of the domain boundary, whose faces carry no current (the interior maximum is
+# 1.7e-3 and 9.7e-4).
 MEASURED = {
     "fast": {"field": 1.82e-2, "goal": 7.98e-3},
     "default": {"field": 3.39e-3, "goal": 5.93e-4},
