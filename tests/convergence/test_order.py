@@ -9,44 +9,44 @@ changes with its position inside its cell, and can change sign between grids).
 The order is the slope of log(error) against log(h), fitted over the grids of a study, and the
 local order log2(e(h) / e(h/2)) of the finest pair. Studies:
 
-* ``cells``: the presets as they are: the start disc is 3 cells wide on every grid, so the
-  start's cone point is resolved no better as h → 0;
-* ``r0``: the start disc held at a fixed physical radius R0 = 0.06 (start_radius = R0 / h
-  cells: 3, 6, 12, 24), with the band half-width at the default (12 cells), 8 and 16 cells;
+* ``preset``: the presets as they are (the start front is 3 cells or 5 % of the domain,
+  whichever is larger: here 0.05 on every grid but the coarsest);
+* ``r0``: the start front held at a fixed radius R0 = 0.06 (start_radius = R0 / h cells), with
+  the band half-width at the default (12 cells), 8 and 16 cells;
 * ``norebuild``: fixed R0 and a band wider than the domain (band_width = 2 n cells), so the
   band is never rebuilt.
 
-Findings (commit aeeb6fe), RMS error over the 8 goals (fit over the study's grids; local =
-finest pair; errors on h = 1/50, 1/100, 1/200, 1/400):
+Findings, RMS error over the 8 goals (fit over the study's grids; local = finest pair; errors on
+h = 1/50, 1/100, 1/200, 1/400):
 
 ==========  ========  ====  =====  ==========================================
 study       preset    fit   local  RMS error
 ==========  ========  ====  =====  ==========================================
-cells       fast      0.69  0.72   1.24e-2  7.77e-3  4.73e-3
-cells       default   0.84  0.84   1.78e-3  9.94e-4  5.54e-4
-cells       accurate  0.69  0.70   4.75e-4  2.95e-4  1.82e-4
-r0          fast      1.14  1.01   1.24e-2  4.74e-3  2.30e-3  1.14e-3
-r0          default   1.48  1.06   1.78e-3  3.98e-4  1.64e-4  7.87e-5
-r0          accurate  1.08  1.08   4.75e-4  2.07e-4  1.05e-4  4.96e-5
-r0-band8    fast      1.06  1.01   1.06e-2  4.77e-3  2.35e-3  1.17e-3
-r0-band8    default   1.19  0.98   1.53e-3  5.28e-4  2.49e-4  1.26e-4
-r0-band8    accurate  1.03  1.05   7.38e-4  3.62e-4  1.80e-4  8.68e-5
-r0-band16   fast      1.21  1.02   1.46e-2  4.86e-3  2.29e-3  1.13e-3
-r0-band16   default   1.67  1.14   2.02e-3  3.57e-4  1.32e-4  5.95e-5
-r0-band16   accurate  1.17  1.06   4.12e-4  1.44e-4  7.28e-5  3.50e-5
+preset      fast      1.15  1.08   1.21e-2  5.18e-3  2.45e-3
+preset      default   2.23  2.08   1.60e-3  3.07e-4  7.27e-5
+preset      accurate  2.05  2.02   2.80e-4  6.60e-5  1.63e-5
+r0          fast      1.14  1.02   1.21e-2  4.60e-3  2.23e-3  1.10e-3
+r0          default   2.22  2.00   1.60e-3  2.46e-4  6.00e-5  1.50e-5
+r0          accurate  2.19  2.03   2.80e-4  6.12e-5  1.24e-5  3.03e-6
+r0-band8    fast      1.06  1.01   1.01e-2  4.52e-3  2.22e-3  1.10e-3
+r0-band8    default   1.91  1.48   1.15e-3  2.35e-4  6.12e-5  2.19e-5
+r0-band8    accurate  2.13  2.06   2.39e-4  6.32e-5  1.24e-5  2.98e-6
+r0-band16   fast      1.22  1.02   1.43e-2  4.76e-3  2.23e-3  1.10e-3
+r0-band16   default   2.30  2.00   1.89e-3  2.56e-4  6.05e-5  1.51e-5
+r0-band16   accurate  2.23  2.03   3.04e-4  6.10e-5  1.24e-5  3.02e-6
 norebuild   fast      1.44  1.44   2.01e-2  7.41e-3  2.73e-3
-norebuild   default   2.58  2.50   2.28e-3  3.62e-4  6.40e-5
+norebuild   default   2.57  2.50   2.28e-3  3.62e-4  6.41e-5
 norebuild   accurate  2.48  2.31   3.83e-4  6.13e-5  1.24e-5
 ==========  ========  ====  =====  ==========================================
 
-The start disc of fixed width in cells costs a fraction of an order (≈ 0.7–0.85 for every
-preset). With R0 fixed every preset still converges at about first order as h → 0 (finest-pair
-local orders ≈ 1.0–1.1), while without band rebuilds ENO2/RK2 and WENO5/RK3 converge at about
-second order: the rebuild (levelset/band.py, reinitialise) limits the order. Each rebuild gives
-the cells of the band that are not corners of a crossing block their distance to the
-marching-squares chords of the front; for a convex front that distance is too large by up to
-the chords' sagitta, O(h² κ), so the front is delayed by O(h²) per rebuild, and there are
-O(1/h) rebuilds. A wider band means fewer rebuilds and a smaller error, not a higher order.
+"fast" (Godunov, Euler) is first order, "default" (ENO2, SSP-RK2) and "accurate" (WENO5,
+SSP-RK3) second order: the splitting, the MC advection and the band rebuild are second order,
+so WENO5 lowers the constant, not the order. Two things made this so: the start front of fixed
+size computed by characteristics (a disc of 3 cells, shrinking with h, capped every preset
+below first order), and the rebuild's curvature correction of the chords and quadratic
+crossings (distances to the chords of a convex front are too large by their sagitta, O(h²) per
+rebuild, O(h) over a solve). With the narrowest band (8 cells) the default preset's finest pair
+drops to 1.5: the rebuilds are then twice as frequent and their O(h³) residue shows.
 """
 
 import numpy as np
@@ -65,32 +65,32 @@ PRESETS = ("fast", "default", "accurate")
 
 STUDIES = {
     # name: (grids, start radius fixed in physical units?, band half-width in cells or None)
-    "cells": ((50, 100, 200), False, None),
+    "preset": ((50, 100, 200), False, None),
     "r0": ((50, 100, 200, 400), True, None),
     "r0-band8": ((50, 100, 200, 400), True, 8.0),
     "r0-band16": ((50, 100, 200, 400), True, 16.0),
     "norebuild": ((50, 100, 200), True, "domain"),
 }
 
-# Measured (commit aeeb6fe): fitted order, local order of the finest pair, RMS error on the
-# finest grid. Asserted: fit ≥ measured − 0.1 and local ≥ measured − 0.15 (the order is a
-# derived quantity of a few errors: a 0.1 margin is a 7 % change of an error ratio of 2), and
-# e(finest) ≤ 1.5 × measured.
+# Measured (at the commit that starts the front from characteristics): fitted order, local
+# order of the finest pair, RMS error on the finest grid. Asserted: fit ≥ measured − 0.1 and
+# local ≥ measured − 0.15 (the order is a derived quantity of a few errors: a 0.1 margin is a
+# 7 % change of an error ratio of 2), and e(finest) ≤ 1.5 × measured.
 MEASURED = {
-    ("cells", "fast"): (0.69, 0.72, 4.73e-3),
-    ("cells", "default"): (0.84, 0.84, 5.54e-4),
-    ("cells", "accurate"): (0.69, 0.70, 1.82e-4),
-    ("r0", "fast"): (1.14, 1.01, 1.14e-3),
-    ("r0", "default"): (1.48, 1.06, 7.87e-5),
-    ("r0", "accurate"): (1.08, 1.08, 4.96e-5),
-    ("r0-band8", "fast"): (1.06, 1.01, 1.17e-3),
-    ("r0-band8", "default"): (1.19, 0.98, 1.26e-4),
-    ("r0-band8", "accurate"): (1.03, 1.05, 8.68e-5),
-    ("r0-band16", "fast"): (1.21, 1.02, 1.13e-3),
-    ("r0-band16", "default"): (1.67, 1.14, 5.95e-5),
-    ("r0-band16", "accurate"): (1.17, 1.06, 3.50e-5),
+    ("preset", "fast"): (1.15, 1.08, 2.45e-3),
+    ("preset", "default"): (2.23, 2.08, 7.27e-5),
+    ("preset", "accurate"): (2.05, 2.02, 1.63e-5),
+    ("r0", "fast"): (1.14, 1.02, 1.10e-3),
+    ("r0", "default"): (2.22, 2.00, 1.50e-5),
+    ("r0", "accurate"): (2.19, 2.03, 3.03e-6),
+    ("r0-band8", "fast"): (1.06, 1.01, 1.10e-3),
+    ("r0-band8", "default"): (1.91, 1.48, 2.19e-5),
+    ("r0-band8", "accurate"): (2.13, 2.06, 2.98e-6),
+    ("r0-band16", "fast"): (1.22, 1.02, 1.10e-3),
+    ("r0-band16", "default"): (2.30, 2.00, 1.51e-5),
+    ("r0-band16", "accurate"): (2.23, 2.03, 3.02e-6),
     ("norebuild", "fast"): (1.44, 1.44, 2.73e-3),
-    ("norebuild", "default"): (2.58, 2.50, 6.40e-5),
+    ("norebuild", "default"): (2.57, 2.50, 6.41e-5),
     ("norebuild", "accurate"): (2.48, 2.31, 1.24e-5),
 }
 
@@ -163,8 +163,10 @@ def test_without_rebuilds_second_order_schemes_are_second_order(errors, preset):
     assert errors["norebuild", preset]["fit"] >= 2.0
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "band rebuilds (levelset/band.py reinitialise: chord distances) add an O(h) delay; the "
-    "default preset converges at ~1.06 on the finest pair instead of 2"))
-def test_default_preset_is_second_order_with_the_default_band(errors):
-    assert errors["r0", "default"]["local"] >= 1.8
+@pytest.mark.parametrize("preset", PRESETS)
+def test_presets_reach_the_order_their_schemes_declare(errors, preset):
+    """The order of a preset is the least of its schemes' declared orders (normal term, time
+    integrator, advection); the measured order on the finest pair may fall short by 0.1."""
+    st = orc.Settings.preset(preset)
+    declared = min(st.normal.order, st.integrator.order, st.advection.order)
+    assert errors["preset", preset]["local"] >= declared - 0.1

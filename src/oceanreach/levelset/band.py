@@ -107,13 +107,72 @@ def _put(seg, m, px, py, p, q):
 
 
 @_jit
+def _crossing(phi, J, I, dj, di, v0, v1, lim):
+    """Where φ vanishes between cell (J, I) and cell (J + dj, I + di), as a fraction of the way.
+
+    Linear interpolation misplaces the crossing of a curved φ by O(h²) always towards the same
+    side of a convex front; a Newton step on the quadratic through the four cells along the line
+    removes that bias. Linear where the stencil touches land or the clamped band."""
+    t = v0 / (v0 - v1)
+    a = phi[J - dj, I - di]
+    b = phi[J + 2 * dj, I + 2 * di]
+    if abs(a) >= lim or abs(b) >= lim:
+        return t
+    c = 0.25 * ((v1 - 2.0 * v0 + a) + (b - 2.0 * v1 + v0))
+    f = c * t * (t - 1.0)
+    df = (v1 - v0) + c * (2.0 * t - 1.0)
+    if df == 0.0:
+        return t
+    t = t - f / df
+    return min(max(t, 0.0), 1.0)
+
+
+@_jit
+def _block_curvature(phi, J, I, dx, dy):
+    """Curvature ``∇·(∇φ/|∇φ|)`` at the centre of the block of cells (J..J+1, I..I+1), from the
+    4 × 4 cells around it (centred differences); 0 where that stencil touches land or the
+    clamped part of the band, where φ is not smooth."""
+    lim = 0.0
+    for a in range(-1, 3):
+        for b in range(-1, 3):
+            v = abs(phi[J + a, I + b])
+            if v > lim:
+                lim = v
+    # clamped cells hold exactly ±width: compare with the largest value a smooth stencil can
+    # hold, 3 cells from a zero crossing
+    if lim > LAND_THRESHOLD or lim >= 4.5 * max(dx, dy):
+        return 0.0
+    p00 = phi[J, I]
+    p10 = phi[J, I + 1]
+    p01 = phi[J + 1, I]
+    p11 = phi[J + 1, I + 1]
+    fx = (p10 - p00 + p11 - p01) / (2.0 * dx)
+    fy = (p01 - p00 + p11 - p10) / (2.0 * dy)
+    fxy = (p11 - p10 - p01 + p00) / (dx * dy)
+    fxx = 0.0
+    fyy = 0.0
+    for a in range(2):
+        fxx += (phi[J + a, I + 2] - phi[J + a, I + 1] - phi[J + a, I] + phi[J + a, I - 1])
+        fyy += (phi[J + 2, I + a] - phi[J + 1, I + a] - phi[J, I + a] + phi[J - 1, I + a])
+    fxx /= 4.0 * dx * dx
+    fyy /= 4.0 * dy * dy
+    g2 = fx * fx + fy * fy
+    if g2 <= 0.0:
+        return 0.0
+    k = (fxx * fy * fy - 2.0 * fx * fy * fxy + fyy * fx * fx) / (g2 * np.sqrt(g2))
+    kmax = 0.5 / max(dx, dy)
+    return min(max(k, -kmax), kmax)
+
+
+@_jit
 def front_segments(phi, spans, dx, dy):
     """Marching-squares segments of the zero level on the blocks whose lower-left cell is in the
-    band; coordinates in units of padded cell indices times (dx, dy). Returns (m, 4)."""
+    band; coordinates in units of padded cell indices times (dx, dy). Returns (m, 5): the end
+    points and the curvature of the level set at the block (see :func:`_block_curvature`)."""
     n = 0
     for k in range(spans.shape[0]):
         n += spans[k, 2] - spans[k, 1]
-    seg = np.empty((2 * n + 2, 4))
+    seg = np.empty((2 * n + 2, 5))
     m = 0
     px = np.empty(4)
     py = np.empty(4)
@@ -137,32 +196,35 @@ def front_segments(phi, spans, dx, dy):
             if i00 == i10 and i10 == i11 and i11 == i01:
                 continue
             c = 0
-            # edges in counter-clockwise order: bottom, right, top, left
+            # edges in counter-clockwise order: bottom, right, top, left; the quadratic
+            # correction only where no corner was land (substituted)
+            lim = 4.5 * max(dx, dy)
+            if max(r00, r10, r11, r01) > LAND_THRESHOLD:
+                lim = -1.0
             if i00 != i10:
-                t = v00 / (v00 - v10)
+                t = _crossing(phi, J, I, 0, 1, v00, v10, lim) if lim > 0 else v00 / (v00 - v10)
                 px[c] = (I + t) * dx
                 py[c] = J * dy
                 c += 1
             if i10 != i11:
-                t = v10 / (v10 - v11)
+                t = _crossing(phi, J, I + 1, 1, 0, v10, v11, lim) if lim > 0 else v10 / (v10 - v11)
                 px[c] = (I + 1) * dx
                 py[c] = (J + t) * dy
                 c += 1
             if i11 != i01:
-                t = v11 / (v11 - v01)
+                t = _crossing(phi, J + 1, I + 1, 0, -1, v11, v01, lim) if lim > 0 else v11 / (v11 - v01)
                 px[c] = (I + 1 - t) * dx
                 py[c] = (J + 1) * dy
                 c += 1
             if i01 != i00:
-                t = v01 / (v01 - v00)
+                t = _crossing(phi, J + 1, I, -1, 0, v01, v00, lim) if lim > 0 else v01 / (v01 - v00)
                 px[c] = I * dx
                 py[c] = (J + 1 - t) * dy
                 c += 1
+            kappa = _block_curvature(phi, J, I, dx, dy)
             if c == 2:
-                seg[m, 0] = px[0]
-                seg[m, 1] = py[0]
-                seg[m, 2] = px[1]
-                seg[m, 3] = py[1]
+                _put(seg, m, px, py, 0, 1)
+                seg[m, 4] = kappa
                 m += 1
             elif c == 4:
                 # saddle: pair the crossings so that the centre value's side is connected
@@ -184,7 +246,7 @@ def reinitialise(buffers, cur, water, spans, dist, dx, dy, width):
 
     ``buffers`` (nb, NY, NX): all level-set buffers, kept equal outside the band; ``water``
     padded bool mask; ``dist`` padded scratch array filled with +inf (restored on return;
-    it holds squared distances, then ``-1 - distance`` for the cells listed);
+    it holds distances, then ``-1 - distance`` for the cells listed);
     ``width`` the band half-width in length units. Returns ``(spans, inband)`` of the new band.
     """
     phi = buffers[cur]
@@ -192,14 +254,17 @@ def reinitialise(buffers, cur, water, spans, dist, dx, dy, width):
     seg = front_segments(phi, spans, dx, dy)
     ri = int(np.ceil(width / dx))
     rj = int(np.ceil(width / dy))
-    w2 = width * width
-    # pass 1: squared distance to the nearest segment, branch-free inside the boxes
+    # pass 1: distance to the nearest arc. A chord of length l through two points of a front of
+    # curvature κ misses the front by e(t) = κ l² t (1 − t) / 2 at parameter t, towards φ > 0;
+    # without this correction every rebuild would delay a convex front by its sagitta, an O(h)
+    # error over a solve. The signed distance is σ d − e, σ the side of the cell.
     for s in range(seg.shape[0]):
-        ax, ay, bx, by = seg[s, 0], seg[s, 1], seg[s, 2], seg[s, 3]
+        ax, ay, bx, by, kappa = seg[s, 0], seg[s, 1], seg[s, 2], seg[s, 3], seg[s, 4]
         ex = bx - ax
         ey = by - ay
         ll = ex * ex + ey * ey
         inv = 1.0 / ll if ll > 0.0 else 0.0
+        half_kl2 = 0.5 * kappa * ll
         # cell (J, I) has its centre at (I, J) * (dx, dy) in these coordinates
         i0 = max(int(np.floor(min(ax, bx) / dx)) - ri, 0)
         i1 = min(int(np.ceil(max(ax, bx) / dx)) + ri, NX - 1)
@@ -212,9 +277,11 @@ def reinitialise(buffers, cur, water, spans, dist, dx, dy, width):
                 t = min(max((px * ex + py * ey) * inv, 0.0), 1.0)
                 qx = px - t * ex
                 qy = py - t * ey
-                d2 = qx * qx + qy * qy
-                if d2 < dist[J, I]:
-                    dist[J, I] = d2
+                sigma = 1.0 if phi[J, I] > 0.0 else -1.0
+                d = np.sqrt(qx * qx + qy * qy) - sigma * half_kl2 * t * (1.0 - t)
+                d = max(d, 0.0)
+                if d < dist[J, I]:
+                    dist[J, I] = d
     # pass 2: the cells within width of the front, each once
     cap = max(16, seg.shape[0] * 8 + 16)
     touched = np.empty((cap, 2), dtype=np.int64)
@@ -227,10 +294,10 @@ def reinitialise(buffers, cur, water, spans, dist, dx, dy, width):
         j1 = min(int(np.ceil(max(ay, by) / dy)) + rj, NY - 1)
         for J in range(j0, j1 + 1):
             for I in range(i0, i1 + 1):
-                d2 = dist[J, I]
-                if d2 < 0.0:
+                d = dist[J, I]
+                if d < 0.0:
                     continue  # listed already
-                if d2 < w2 and water[J, I]:
+                if d < width and water[J, I]:
                     if nt == touched.shape[0]:
                         grown = np.empty((2 * nt, 2), dtype=np.int64)
                         grown[:nt] = touched[:nt]
@@ -238,7 +305,7 @@ def reinitialise(buffers, cur, water, spans, dist, dx, dy, width):
                     touched[nt, 0] = J
                     touched[nt, 1] = I
                     nt += 1
-                    dist[J, I] = -1.0 - np.sqrt(d2)  # marks "listed", keeps the distance
+                    dist[J, I] = -1.0 - d  # marks "listed", keeps the distance
                 else:
                     dist[J, I] = np.inf
     nbuf = buffers.shape[0]

@@ -1,4 +1,4 @@
-"""Results of the forward solve: the start disc and the arrival-time field."""
+"""Results of the forward solve: the arrival-time field, goal times, statistics."""
 
 from __future__ import annotations
 
@@ -8,58 +8,9 @@ import numpy as np
 
 from oceanreach.flows.base import Flow
 from oceanreach.grid import Grid
+from oceanreach.levelset.start import StartFront
 
-__all__ = ["ReachResult", "StartDisc"]
-
-
-@dataclass(frozen=True, kw_only=True)
-class StartDisc:
-    """The small-time reachable set of a point start: at ``t0 + tau`` the disc of radius
-    ``radius = F tau`` around ``centre``, the start drifted by the flow.
-
-    Inside it the vehicle's displacement is ``V̄ τ + F τ ĥ`` with the mean drift
-    ``V̄ = (centre − start) / tau``, exact for a current uniform in space.
-    """
-
-    start: tuple[float, float]
-    centre: tuple[float, float]
-    radius: float
-    tau: float
-    t0: float
-    speed: float
-
-    @property
-    def drift(self) -> np.ndarray:
-        return (np.asarray(self.centre) - np.asarray(self.start)) / self.tau
-
-    def arrival(self, x, y) -> np.ndarray:
-        """First arrival time at points inside the disc: the least τ ≥ 0 with
-        ``|d − V̄ τ| = F τ``, ``d = x − start``."""
-        vx, vy = self.drift
-        dxs = np.asarray(x, dtype=float) - self.start[0]
-        dys = np.asarray(y, dtype=float) - self.start[1]
-        F = self.speed
-        a = vx * vx + vy * vy - F * F
-        b = dxs * vx + dys * vy
-        c = dxs * dxs + dys * dys
-        if abs(a) < 1e-12 * F * F:
-            tau = np.where(b > 0, c / np.where(b > 0, 2 * b, 1.0), 0.0)
-        else:
-            disc = np.sqrt(np.maximum(b * b - a * c, 0.0))
-            r1 = (b - disc) / a
-            r2 = (b + disc) / a
-            big = np.inf
-            r1 = np.where(r1 >= 0, r1, big)
-            r2 = np.where(r2 >= 0, r2, big)
-            tau = np.minimum(r1, r2)
-            tau = np.where(np.isfinite(tau), tau, 0.0)
-        return self.t0 + np.clip(tau, 0.0, self.tau)
-
-    def heading(self, x, y, t) -> float:
-        """Optimal heading (radians) to reach (x, y) at time t from inside the disc."""
-        tau = max(t - self.t0, 1e-300)
-        vx, vy = self.drift
-        return float(np.arctan2(y - self.start[1] - vy * tau, x - self.start[0] - vx * tau))
+__all__ = ["ReachResult"]
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
@@ -75,7 +26,7 @@ class ReachResult:
     arrival: np.ndarray  # (ny, nx), NaN where never reached
     goals: list
     goal_times: list
-    disc: StartDisc
+    disc: StartFront  # the exact small-time front the solve started from
     settings: object
     stats: dict = field(default_factory=dict)
 

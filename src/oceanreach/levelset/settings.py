@@ -38,9 +38,10 @@ class Settings:
         Time step ``Δt = cfl · min(Δx, Δy) / (F + max|V|)``.
     band_width : float
         Half-width of the narrow band, in cells.
-    start_radius : float
-        Radius of the small-time start disc, in cells (Section 2: the exact small-time
-        reachable set of a point start).
+    start_radius, start_fraction : float
+        Size of the exact small-time start front (computed by characteristics): at least
+        ``start_radius`` cells and ``start_fraction`` of the domain's smaller side, so that it
+        stays the same size as the grid is refined.
     flow_tolerance : float
         Relative accuracy of the time interpolation of smooth unsteady flows.
     """
@@ -51,6 +52,7 @@ class Settings:
     cfl: float = 0.5
     band_width: float = 12.0
     start_radius: float = 3.0
+    start_fraction: float = 0.05
     flow_tolerance: float = 1e-5
 
     def __post_init__(self) -> None:
@@ -67,6 +69,8 @@ class Settings:
             )
         if not float(self.start_radius) >= 1.0:
             raise InvalidInput(f"Settings.start_radius = {self.start_radius!r}: must be >= 1 cell")
+        if not 0.0 <= float(self.start_fraction) < 0.5:
+            raise InvalidInput(f"Settings.start_fraction = {self.start_fraction!r}: must be in [0, 0.5)")
         if not 0.0 < float(self.flow_tolerance) < 1.0:
             raise InvalidInput(f"Settings.flow_tolerance = {self.flow_tolerance!r}: must be in (0, 1)")
 

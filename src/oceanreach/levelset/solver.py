@@ -16,9 +16,10 @@ from oceanreach.flows.base import Flow
 from oceanreach.grid import Grid
 from oceanreach.levelset import band as _band
 from oceanreach.levelset import kernels as K
-from oceanreach.levelset.result import ReachResult, StartDisc
+from oceanreach.levelset.result import ReachResult
 from oceanreach.levelset.sampling import FlowSampler
 from oceanreach.levelset.settings import Settings
+from oceanreach.levelset.start import _signed_distance_points, initial_phi, start_front
 
 __all__ = ["reach"]
 
@@ -33,39 +34,12 @@ def _check_speed(speed) -> float:
     return F
 
 
-def _drift(flow: Flow, start, t0: float, tau: float, n: int = 16) -> np.ndarray:
-    """Position at ``t0 + tau`` of a fluid particle released at ``start`` (RK4)."""
-    p = np.array(start, dtype=float)
-    h = tau / n
-
-    def f(q, t):
-        u, v = flow.velocity(np.array([q[0]]), np.array([q[1]]), t)
-        return np.array([float(u[0]), float(v[0])])
-
-    t = t0
-    for _ in range(n):
-        k1 = f(p, t)
-        k2 = f(p + 0.5 * h * k1, t + 0.5 * h)
-        k3 = f(p + 0.5 * h * k2, t + 0.5 * h)
-        k4 = f(p + h * k3, t + h)
-        p = p + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
-        t += h
-    return p
-
-
-def _start_disc(flow: Flow, grid: Grid, start, speed: float, t0: float, settings: Settings):
-    """The exact small-time reachable set of the point start: a disc of radius ``F τ`` centred on
-    the drifted start (Section 2); its radius is a few cells, smaller near land."""
+def _start_radius(grid: Grid, settings: Settings) -> float:
+    """Size of the start front: ``start_radius`` cells, and at least ``start_fraction`` of the
+    domain's smaller side, so that it does not shrink with the grid."""
     h = max(grid.dx, grid.dy)
-    r0 = settings.start_radius * h
-    if grid.land is not None and grid.land.any():
-        X, Y = np.meshgrid(grid.xc, grid.yc)
-        d_land = float(np.min(np.hypot(X[grid.land] - start[0], Y[grid.land] - start[1])))
-        r0 = min(r0, max(d_land - 1.5 * h, 0.5 * h))
-    tau = r0 / speed
-    centre = _drift(flow, start, t0, tau)
-    return StartDisc(start=tuple(start), centre=(float(centre[0]), float(centre[1])), radius=r0,
-                     tau=tau, t0=t0, speed=speed)
+    side = min(grid.x[1] - grid.x[0], grid.y[1] - grid.y[0])
+    return max(settings.start_radius * h, settings.start_fraction * side)
 
 
 def reach(
@@ -108,18 +82,23 @@ def reach(
         t0 = float(t0)
     except (TypeError, ValueError):
         raise InvalidInput(f"t0 = {t0!r}: need a number") from None
+    if not np.isfinite(t0):
+        raise InvalidInput(f"t0 = {t0!r}: the release time must be finite")
+    if not goals and t_max is None:
+        raise InvalidInput("reach() without goals needs t_max (the time to evolve the front to)")
     diag = float(np.hypot(grid.x[1] - grid.x[0], grid.y[1] - grid.y[0]))
     if t_max is None:
         t_max = t0 + 20.0 * diag / F
         span_end = flow.time_span()[1]
         if np.isfinite(span_end):
             t_max = min(t_max, span_end)
-    t_max = float(t_max)
+    try:
+        t_max = float(t_max)
+    except (TypeError, ValueError):
+        raise InvalidInput(f"t_max = {t_max!r}: need a number") from None
     if not t_max > t0:
         raise InvalidInput(f"t_max = {t_max!r}: must be later than t0 = {t0!r}")
     flow.check_span(t0, t_max)
-    if not goals and t_max is None:
-        raise InvalidInput("reach() without goals needs t_max")
 
     wall0 = _time.perf_counter()
     g = K.GHOST
@@ -128,15 +107,13 @@ def reach(
     h = min(dx, dy)
     width = settings.band_width * max(dx, dy)
 
-    # ---- initial condition: signed distance to the start disc, clamped to the band
-    disc = _start_disc(flow, grid, start, F, t0, settings)
+    # ---- initial condition: signed distance to the exact small-time front, clamped to the band
+    disc = start_front(flow, grid, start, F, t0, _start_radius(grid, settings))
     water = np.zeros((ny + 2 * g, nx + 2 * g), dtype=bool)
     water[g:-g, g:-g] = grid.water
-    X, Y = np.meshgrid(grid.xc, grid.yc)
-    phi0 = np.hypot(X - disc.centre[0], Y - disc.centre[1]) - disc.radius
+    phi0 = initial_phi(disc, grid, width)
     buffers = np.full((4, ny + 2 * g, nx + 2 * g), K.LAND_VALUE)
-    interior = np.clip(phi0, -width, width)
-    buffers[:, g:-g, g:-g] = np.where(grid.water, interior, K.LAND_VALUE)
+    buffers[:, g:-g, g:-g] = np.where(grid.water, phi0, K.LAND_VALUE)
     inband = water & (np.abs(buffers[0]) < width)
     spans = _band.spans_from_mask(inband)
     edges = _band.edge_cells(spans, inband, water)
@@ -144,12 +121,13 @@ def reach(
 
     arrival = np.full((ny, nx), np.nan)
     inside = (phi0 <= 0.0) & grid.water
+    X, Y = np.meshgrid(grid.xc, grid.yc)
     arrival[inside] = disc.arrival(X[inside], Y[inside])
 
     goal_time = [np.nan] * len(goals)
     goal_phi = []
     for k, (gx, gy) in enumerate(goals):
-        if np.hypot(gx - disc.centre[0], gy - disc.centre[1]) <= disc.radius:
+        if _signed_distance_points(disc.polygon, np.array([[gx, gy]]))[0] <= 0.0:
             goal_time[k] = float(disc.arrival(np.array([gx]), np.array([gy]))[0])
         goal_phi.append(K.bilinear_padded(buffers[0], gx, gy, grid.x[0], grid.y[0], dx, dy, nx, ny))
     goal_blocks = [_goal_block(grid, gpt) for gpt in goals]

@@ -8,8 +8,9 @@ only the arrival-time field T(x): from the goal at its arrival time, integrate
 backward in time (classical RK4), and after each step project the point back onto the isochrone
 ``T(X) = t`` (one Newton step along ∇T, as in Appendix A.2). Two places need care:
 
-* **the start**: T has a cone point there. Inside the start disc the exact small-time solution
-  is used: a straight ground track from the start, heading ``(X − start − V̄τ)/|…|``;
+* **the start**: T has a cone point there. Inside the start front the route follows the
+  characteristic that ends where the backtracked route meets the front (exact, see
+  :mod:`oceanreach.levelset.start`);
 * **where optimal routes meet**: T has a ridge (a kink). Gradients are taken one-sided towards
   the earlier-reached neighbour wherever the two one-sided slopes disagree, so each route follows
   one of the two branches; a goal on a ridge is flagged (``Route.unique = False``).
@@ -54,6 +55,32 @@ def arrival_gradient(result: ReachResult) -> tuple[np.ndarray, np.ndarray]:
     """``∇T`` at the cell centres, shapes (ny, nx); NaN where T is unknown."""
     T = result.arrival
     return _axis_gradient(T, 1, result.grid.dx), _axis_gradient(T, 0, result.grid.dy)
+
+
+def _into_water(grid, p: np.ndarray) -> np.ndarray:
+    """The point, moved into the domain and, if it fell into a land cell, onto the nearest
+    point of a neighbouring water cell: the front lives in water cells only, so the route
+    does too (the coast is the cells' staircase)."""
+    p = np.array([np.clip(p[0], grid.x[0], grid.x[1]), np.clip(p[1], grid.y[0], grid.y[1])])
+    if grid.land is None:
+        return p
+    j, i = grid.cell_of(p[0], p[1])
+    if not grid.land[j, i]:
+        return p
+    best, best_d = p, np.inf
+    eps = 1e-9 * min(grid.dx, grid.dy)
+    for jj in range(max(j - 2, 0), min(j + 3, grid.ny)):
+        for ii in range(max(i - 2, 0), min(i + 3, grid.nx)):
+            if grid.land[jj, ii]:
+                continue
+            x0 = grid.x[0] + ii * grid.dx
+            y0 = grid.y[0] + jj * grid.dy
+            q = np.array([np.clip(p[0], x0 + eps, x0 + grid.dx - eps),
+                          np.clip(p[1], y0 + eps, y0 + grid.dy - eps)])
+            d = float(np.hypot(*(q - p)))
+            if d < best_d:
+                best, best_d = q, d
+    return best
 
 
 class _Field:
@@ -130,46 +157,42 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
         n_prev = n_prev / max(np.hypot(*n_prev), 1e-300)
     ts, ps = [t], [p.copy()]
     forced = first
-    while t - step > t_disc:
+    while t > t_disc + 1e-9 * step:
+        h = min(step, t - t_disc)  # the last step lands on the start front's time
+
         def rhs(q, s, forced=forced, n_prev=n_prev):
             n = forced if forced is not None else normal(q, n_prev)
             return -(F * n + vel(q, s))
 
         k1 = rhs(p, t)
         forced = None
-        k2 = rhs(p + 0.5 * step * k1, t - 0.5 * step)
-        k3 = rhs(p + 0.5 * step * k2, t - 0.5 * step)
-        k4 = rhs(p + step * k3, t - step)
-        p = p + step / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
-        t -= step
+        k2 = rhs(p + 0.5 * h * k1, t - 0.5 * h)
+        k3 = rhs(p + 0.5 * h * k2, t - 0.5 * h)
+        k4 = rhs(p + h * k3, t - h)
+        p = p + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+        t -= h
         # project onto the isochrone T = t (Appendix A.2)
         Tp, ax, ay = field(p[0], p[1])
         g2 = ax * ax + ay * ay
         if np.isfinite(Tp) and g2 > 0:
             p = p - (Tp - t) * np.array([ax, ay]) / g2
-        p[0] = np.clip(p[0], grid.x[0], grid.x[1])
-        p[1] = np.clip(p[1], grid.y[0], grid.y[1])
+        p = _into_water(grid, p)
         n_prev = normal(p, n_prev)
         ts.append(t)
         ps.append(p.copy())
-    # inside the start disc: the exact small-time route, a straight ground track
-    start = np.asarray(result.start, dtype=float)
-    t_last, p_last = ts[-1], ps[-1]
-    head = disc.heading(p_last[0], p_last[1], t_last)
-    n_tail = max(2, int(np.ceil((t_last - result.t0) / step)))
-    for s in np.linspace(t_last, result.t0, n_tail + 1)[1:]:
-        frac = (s - result.t0) / (t_last - result.t0) if t_last > result.t0 else 0.0
-        ts.append(float(s))
-        ps.append(start + frac * (p_last - start))
-    t_arr = np.array(ts[::-1])
-    xy = np.array(ps[::-1])
+    # inside the start front: the characteristic (the exact optimal route) ending there
+    # (its end point, on the front, is replaced by the backtracked point at the same time)
+    ray_t, ray_xy, ray_heading = disc.track(ps[-1])
+    n_ray = ray_t.size - 1
+    ray_t, ray_xy, ray_heading = ray_t[:-1], ray_xy[:-1], ray_heading[:-1]
+    t_arr = np.concatenate([ray_t, np.array(ts[::-1])])
+    xy = np.concatenate([ray_xy, np.array(ps[::-1])])
     # the reported headings are those that make the stored track consistent with Eq. (1):
-    # ĥ = (dX/dt − V)/|…| (second-order differences); inside the start disc, the exact one
-    n_disc = n_tail + 1
+    # ĥ = (dX/dt − V)/|…| (second-order differences); on the start ray, the ray's own
     ground = np.gradient(xy, t_arr, axis=0)
     rel = np.array([ground[k] - vel(xy[k], t_arr[k]) for k in range(t_arr.size)])
     heading = np.arctan2(rel[:, 1], rel[:, 0])
-    heading[:n_disc] = head
+    heading[:n_ray] = ray_heading
     return Route(
         t=t_arr, xy=xy, heading=heading, speed=F, start=tuple(result.start), goal=tuple(goal),
         t0=result.t0, arrival_time=float(arrival_time), unique=unique, name=name,

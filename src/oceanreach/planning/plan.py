@@ -53,6 +53,7 @@ def plan(
     PlanningError
         Bad input (named), or :class:`UnreachableGoal`.
     """
+    goal = grid.check_point("goal", goal)
     return plan_many(flow, grid, start=start, goals=[goal], speed=speed, t0=t0, t_max=t_max,
                      settings=settings, names=[name], simulate=simulate)[0]
 

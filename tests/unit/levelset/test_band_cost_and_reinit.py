@@ -13,7 +13,10 @@ def test_active_cells_do_not_grow_with_the_grid():
     flow = orc.flows.Uniform(u=0.02, v=0.01)
     small = orc.Grid(x=(-1.5, 3.5), y=(-1.0, 4.0), shape=(100, 100))
     large = orc.Grid(x=(-6.5, 8.5), y=(-6.0, 9.0), shape=(300, 300))
-    kw = dict(start=(1.0, 1.5), goals=[(2.0, 1.5)], speed=0.2)
+    # the start front's size is held in cells (start_fraction = 0): a size relative to the
+    # domain would differ between the two domains
+    kw = dict(start=(1.0, 1.5), goals=[(2.0, 1.5)], speed=0.2,
+              settings=orc.Settings(start_fraction=0.0))
     a = orc.reach(flow, small, **kw)
     b = orc.reach(flow, large, **kw)
     assert a.stats["steps"] == b.stats["steps"]

@@ -76,11 +76,10 @@ def exact_field(X, Y, t_end):
 
 T_GOAL = exact_goal_time()  # 0.987301...; still water would give |g − s| / F = 1.780449
 
-# Measured (commit aeeb6fe, default preset, N = 101), over reached cells more than 5 cells from
-# the start: goal time error 5.58e-4; front position error at the recorded times 2.65e-3
-# (0.13 cell); time error where well-conditioned 6.68e-3. Tolerances 1.5× these (the schemes are
-# rebuild-limited to first order, see tests/convergence/test_order.py).
-MEASURED = {"goal": 5.58e-4, "position": 2.65e-3, "field": 6.68e-3}
+# Measured (start front from characteristics, default preset, N = 101), over reached cells more than 5
+# cells from the start: goal time error 2.80e-4; front position error at the recorded times
+# 1.16e-3 (0.06 cell); time error where well-conditioned 3.07e-3. Tolerances 1.5× these.
+MEASURED = {"goal": 2.80e-4, "position": 1.16e-3, "field": 3.07e-3}
 
 
 @pytest.fixture(scope="module")
@@ -118,7 +117,7 @@ def test_front_position_at_recorded_times(solved):
 def test_arrival_field_where_well_conditioned(solved):
     """Arrival times where the exact front sweeps over the cell at least at F/2 (|∂f/∂t| at the
     exact time ≥ F/2 = 0.25, so a position error δ makes a time error of at most about 4δ:
-    4 × 2.65e-3 ≈ 1.1e-2 bounds the measured 6.7e-3)."""
+    4 × 1.16e-3 ≈ 4.6e-3 bounds the measured 3.1e-3)."""
     grid, res, X, Y, Te = solved
     far = np.hypot(X - START[0], Y - START[1]) > 5 * grid.dx
     reached = np.isfinite(res.arrival) & far
@@ -144,10 +143,14 @@ def test_every_reached_cell_is_exactly_reachable_by_the_end(solved):
 
 
 def test_start_disc_centre_is_rotated_start(solved):
-    """The start disc's centre is the start carried by the rotation for τ: R(ω τ)(s − c) + c
-    RK4's phase error is (ω δ)⁵/120 · r per step of δ = τ/16: 16 · (0.00743)⁵/120 · 0.5 ≈ 1.5e-12,
-    as measured (1.50e-12); tolerance 2× that."""
+    """The start front is the disc of radius F τ about the start carried by the rotation for τ,
+    R(ω τ)(s − c) + c (in the rotating frame the vehicle goes straight). Its rays are
+    integrated by RK4 in n = 24 steps of δ = τ/n, whose phase error is n (ω δ)⁵/120 per unit
+    radius; with |s − c| + F τ that bounds the centre's error (measured 3.9e-12 against a bound
+    of 4.8e-12)."""
     _, res, *_ = solved
     d = res.disc
+    n = d.times.size - 1
+    bound = n * (OMEGA * d.tau / n) ** 5 / 120 * (np.hypot(*(START - CENTER)) + res.speed * d.tau)
     expect = rot(OMEGA * d.tau) @ (START - CENTER) + CENTER
-    assert d.centre == pytest.approx(tuple(expect), abs=3e-12)
+    assert d.centre == pytest.approx(tuple(expect), abs=bound)

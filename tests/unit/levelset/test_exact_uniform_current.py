@@ -31,17 +31,17 @@ def exact_T(dx, dy, a=A, b=B, speed=F):
 
 T_GOAL = float(exact_T(GOAL[0] - START[0], GOAL[1] - START[1]))  # 0.523211...
 
-# Measured (commit aeeb6fe, N = 101) per preset:
+# Measured (at the commit that starts the front from characteristics, N = 101) per preset:
 #   field: max |T − T_exact| over reached cells more than 5 cells from the start,
 #   goal:  |T_goal − T_exact(goal)|.
-# Tolerances are 1.5× these (the schemes are rebuild-limited to about first order here,
-# see tests/convergence/test_order.py). For "default" and "accurate" the field maximum sits
+# Tolerances are 1.5× these (measured at the commit that starts the front from characteristics; orders in
+# tests/convergence/test_order.py). For "default" and "accurate" the field maximum sits
 # within 2 cells of the domain boundary, whose faces carry no current (the interior maximum is
 # 1.7e-3 and 9.7e-4).
 MEASURED = {
-    "fast": {"field": 1.82e-2, "goal": 7.98e-3},
-    "default": {"field": 3.39e-3, "goal": 5.93e-4},
-    "accurate": {"field": 2.58e-3, "goal": 7.22e-5},
+    "fast": {"field": 1.41e-2, "goal": 5.90e-3},
+    "default": {"field": 2.54e-3, "goal": 2.43e-4},
+    "accurate": {"field": 1.82e-3, "goal": 6.59e-5},
 }
 
 
@@ -86,14 +86,17 @@ def test_reached_set_is_the_exact_sublevel_set(solved):
 
 
 def test_start_disc_is_exact_small_time_set(solved):
-    """The start disc is centred on the drifted start s + V τ with radius F τ (exact for a
-    uniform current), and its arrival times are the exact ones."""
+    """The start front (characteristics from the start) is the circle of radius F τ centred on
+    the drifted start s + V τ in a uniform current, and its arrival times are the exact ones."""
     _preset, grid, res, X, Y, Te = solved
     d = res.disc
-    assert d.radius == pytest.approx(F * d.tau, rel=1e-14)
-    assert d.radius == pytest.approx(3.0 * grid.dx, rel=1e-14)  # Settings.start_radius = 3 cells
-    # RK4 of a constant field is exact up to round-off
-    assert d.centre == pytest.approx((START[0] + A * d.tau, START[1] + B * d.tau), abs=1e-14)
+    # the rays' end points lie on the circle: RK4 of a constant field is exact to round-off
+    assert d.radius == pytest.approx(F * d.tau, rel=1e-12)
+    # its size: the larger of 3 cells and 5 % of the domain's side (Settings defaults)
+    assert d.radius == pytest.approx(max(3.0 * grid.dx, 0.05 * 1.0), rel=1e-12)
+    assert d.centre == pytest.approx((START[0] + A * d.tau, START[1] + B * d.tau), abs=1e-13)
     inside = np.hypot(X - d.centre[0], Y - d.centre[1]) <= d.radius
     assert inside.sum() >= 20
-    np.testing.assert_allclose(res.arrival[inside], Te[inside], rtol=0, atol=1e-13)
+    # inside, times come from a cubic in time through the ray fronts (24 steps over τ) and the
+    # curvature-corrected distance to the front polygon: measured 6.7e-8 of τ = 0.05
+    np.testing.assert_allclose(res.arrival[inside], Te[inside], rtol=0, atol=1e-7)

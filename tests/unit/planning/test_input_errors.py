@@ -30,10 +30,10 @@ def test_bad_speed(speed, shown):
 @pytest.mark.parametrize(("kw", "pattern"), [
     ({"start": (1.2, 0.2)}, r"^start = \(1\.2, 0\.2\) lies outside the grid: x must be in \[0, 1\]"),
     ({"start": (0.9, 0.2), "grid": LAND_GRID}, r"^start = \(0\.9, 0\.2\) lies on land"),
-    ({"goal": (0.9, 0.5), "grid": LAND_GRID}, r"^goals\[0\] = \(0\.9, 0\.5\) lies on land"),
-    ({"goal": (0.5, -0.5)}, r"^goals\[0\] = \(0\.5, -0\.5\) lies outside the grid: .* y in \[0, 1\]"),
+    ({"goal": (0.9, 0.5), "grid": LAND_GRID}, r"^goal = \(0\.9, 0\.5\) lies on land"),
+    ({"goal": (0.5, -0.5)}, r"^goal = \(0\.5, -0\.5\) lies outside the grid: .* y in \[0, 1\]"),
     ({"start": (float("nan"), 0.2)}, r"^start = \(nan, 0\.2\): coordinates must be finite"),
-    ({"goal": (0.5,)}, r"^goals\[0\] = \(0\.5,\): need a pair of numbers"),
+    ({"goal": (0.5,)}, r"^goal = \(0\.5,\): need a pair of numbers"),
 ])
 def test_bad_points(kw, pattern):
     with pytest.raises(orc.InvalidInput, match=pattern):
@@ -109,3 +109,20 @@ def test_all_errors_are_planning_errors():
     assert issubclass(orc.InvalidInput, orc.PlanningError)
     assert issubclass(orc.FlowError, orc.PlanningError)
     assert issubclass(orc.UnreachableGoal, orc.PlanningError)
+
+
+@pytest.mark.parametrize(("t0", "pattern"), [(float("nan"), r"^t0 = nan: the release time must be finite"),
+                                             ("noon", r"^t0 = 'noon': need a number")])
+def test_bad_release_time(t0, pattern):
+    with pytest.raises(orc.InvalidInput, match=pattern):
+        plan(t0=t0)
+
+
+def test_bad_t_max_type():
+    with pytest.raises(orc.InvalidInput, match=r"^t_max = 'later': need a number"):
+        plan(t_max="later")
+
+
+def test_reach_without_goals_needs_t_max():
+    with pytest.raises(orc.InvalidInput, match=r"^reach\(\) without goals needs t_max"):
+        orc.reach(STILL, GRID, start=START, speed=1.0)

@@ -40,10 +40,10 @@ def tangent_arc_tangent(s, g):
 L_GOAL = tangent_arc_tangent(START, GOAL)  # 1.439151 (straight line 1.402284)
 L_SYM = tangent_arc_tangent(START, GOAL_SYM)  # 1.457541 (straight line 1.4)
 
-# Measured (commit aeeb6fe, default preset, h = 0.01): arrival-time error T − L/F = 7.3e-3
-# (0.73 cell) for GOAL and 7.9e-3 (0.79 cell) for GOAL_SYM — the staircase coast; tolerance
-# 1.5× (≈ 1.1–1.2 cells).
-MEASURED = {"goal": 7.3e-3, "sym": 7.9e-3}
+# Measured (start front from characteristics, default preset, h = 0.01): arrival-time error T − L/F
+# = 4.64e-3 (0.46 cell) for GOAL and 4.74e-3 (0.47 cell) for GOAL_SYM — the staircase coast; tolerance
+# 1.5× (≈ 0.7 cell).
+MEASURED = {"goal": 4.64e-3, "sym": 4.74e-3}
 
 
 @pytest.fixture(scope="module")
@@ -82,10 +82,8 @@ def test_route_stays_off_the_island(solved):
         assert dist.min() >= R - 0.75 * grid.dx
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "backtrack does not keep route points out of land cells: on the staircase coast 19 of the "
-    "291 points of the default route lie in land cells, up to 0.61 cell deep (0.78 for 'fast')"))
 def test_route_points_lie_in_water_cells(solved):
+    # the front lives in water cells only (the coast is their staircase), so must the route
     grid, routes = solved
     for route in routes:
         assert all(grid.is_water(x, y) for x, y in route.xy)

@@ -29,17 +29,17 @@ H_STAR = (GOAL - START - V * T_STAR) / (F * T_STAR)  # unit vector
 THETA_STAR = np.arctan2(H_STAR[1], H_STAR[0])
 GROUND = V + F * H_STAR
 
-# Measured (commit aeeb6fe, N = 101), per preset:
+# Measured (at the commit that starts the front from characteristics, N = 101), per preset:
 #   heading: max |heading − θ*| over the route points but the first and last 5 (rad);
 #   offset:  max distance of the route points from the segment s–g (cells);
 #   track:   max |x_route(t) − x_exact(t)| (cells; includes the arrival-time error: the route
 #            reaches g at the computed, not the exact, arrival time);
 #   miss:    open-loop miss distance of the heading schedule (length units).
-# Tolerances 1.5× these; the errors are those of ∇T of a (rebuild-limited) first-order field.
+# Tolerances 1.5× these (measured at the commit that starts the front from characteristics).
 MEASURED = {
-    "fast": {"heading": 2.25e-2, "offset": 0.137, "track": 1.10, "miss": 1.08e-2},
-    "default": {"heading": 3.30e-3, "offset": 0.027, "track": 0.081, "miss": 8.05e-4},
-    "accurate": {"heading": 3.46e-3, "offset": 0.018, "track": 0.026, "miss": 9.85e-5},
+    "fast": {"heading": 1.15e-2, "offset": 0.104, "track": 0.809, "miss": 8.00e-3},
+    "default": {"heading": 2.07e-3, "offset": 0.005, "track": 0.034, "miss": 3.30e-4},
+    "accurate": {"heading": 1.54e-3, "offset": 0.009, "track": 0.023, "miss": 8.96e-5},
 }
 
 

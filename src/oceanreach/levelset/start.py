@@ -1,0 +1,278 @@
+"""The exact small-time reachable set of a point start, by characteristics.
+
+A point start ``φ0 = |x − s|`` is never negative on a grid, and a disc a few cells wide that
+shrinks with the grid caps the convergence at first order (its curvature ~ 1/h). Instead the
+front is started at ``t0 + τ`` from the *exact* reachable set at that time, a set of fixed size:
+the characteristics of Eq. (3), ``H = F|p| + V·p``,
+
+    dx/dt = F p/|p| + V(x, t),      dp/dt = −(∇V)ᵀ p,      x(t0) = s,  p(t0) = (cos θ, sin θ),
+
+are integrated (RK4) for M initial directions θ. Before caustics form — τ is small — every
+extremal reaches the front, so the end points trace the front, and each ray is the optimal route
+to its end point with heading ``p/|p|``: the backtracked route follows the ray inside this set.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numba as nb
+import numpy as np
+
+from oceanreach.flows.base import Flow
+from oceanreach.grid import Grid
+from oceanreach.levelset.kernels import FASTMATH
+
+__all__ = ["StartFront", "start_front"]
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class StartFront:
+    """The characteristics from the start over ``[t0, t0 + tau]``.
+
+    ``times`` (n+1,), ``xs`` and ``ps`` (n+1, M, 2): positions and unit costates (headings) of
+    the M rays at those times.
+    """
+
+    start: tuple[float, float]
+    t0: float
+    tau: float
+    speed: float
+    times: np.ndarray
+    xs: np.ndarray
+    ps: np.ndarray
+
+    @property
+    def polygon(self) -> np.ndarray:
+        """The front at ``t0 + tau``, (M, 2), counter-clockwise."""
+        return self.xs[-1]
+
+    @property
+    def centre(self) -> tuple[float, float]:
+        c = self.polygon.mean(axis=0)
+        return float(c[0]), float(c[1])
+
+    @property
+    def radius(self) -> float:
+        return float(np.max(np.hypot(*(self.polygon - np.asarray(self.centre)).T)))
+
+    def arrival(self, x, y) -> np.ndarray:
+        """First arrival time at points inside the set: the root of the signed distance to the
+        front, interpolated in time by a cubic through four consecutive ray fronts."""
+        pts = np.stack([np.asarray(x, dtype=float).ravel(), np.asarray(y, dtype=float).ravel()], 1)
+        n = self.times.size - 1
+        D = np.empty((n + 1, pts.shape[0]))
+        D[0] = np.hypot(*(pts - np.asarray(self.start)).T)  # the point front at t0
+        for j in range(1, n + 1):
+            D[j] = _signed_distance_points(self.xs[j], pts)
+        j = np.argmax(D <= 0.0, axis=0)  # first front that holds the point
+        j = np.where((D <= 0.0).any(axis=0), np.maximum(j, 1), n)
+        lo = np.clip(j - 2, 0, n - 3)
+        nodes = lo[None, :] + np.arange(4)[:, None]
+        tn = self.times[nodes]
+        dn = np.take_along_axis(D, nodes, axis=0)
+
+        def cubic(t):
+            out = np.zeros_like(t)
+            for a in range(4):
+                w = np.ones_like(t)
+                for b in range(4):
+                    if b != a:
+                        w *= (t - tn[b]) / (tn[a] - tn[b])
+                out += w * dn[a]
+            return out
+
+        ta, tb = self.times[j - 1], self.times[j]
+        fa = cubic(ta)
+        for _ in range(60):  # bisection on the bracket [t_{j-1}, t_j]
+            tm = 0.5 * (ta + tb)
+            fm = cubic(tm)
+            left = np.sign(fm) == np.sign(fa)
+            ta = np.where(left, tm, ta)
+            fa = np.where(left, fm, fa)
+            tb = np.where(left, tb, tm)
+        return (0.5 * (ta + tb)).reshape(np.shape(x))
+
+    def track(self, point) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The ray ending nearest ``point`` (interpolated between neighbouring rays): times,
+        positions (n+1, 2) and headings (n+1,) from the start to the front."""
+        poly = self.polygon
+        M = poly.shape[0]
+        a = poly
+        b = np.roll(poly, -1, axis=0)
+        e = b - a
+        w = np.clip(np.einsum("ij,ij->i", np.asarray(point) - a, e) / np.einsum("ij,ij->i", e, e), 0, 1)
+        k = int(np.argmin(np.hypot(*(a + w[:, None] * e - np.asarray(point)).T)))
+        wk = w[k]
+        k1 = (k + 1) % M
+        xy = (1 - wk) * self.xs[:, k] + wk * self.xs[:, k1]
+        xy[0] = self.start  # exactly, not up to the interpolation's round-off
+        p = (1 - wk) * self.ps[:, k] + wk * self.ps[:, k1]
+        return self.times.copy(), xy, np.arctan2(p[:, 1], p[:, 0])
+
+
+def _velocity_and_jacobian(flow: Flow, x: np.ndarray, t: float, delta: float):
+    u, v = flow.velocity(x[:, 0], x[:, 1], t)
+    ue, ve = flow.velocity(x[:, 0] + delta, x[:, 1], t)
+    uw, vw = flow.velocity(x[:, 0] - delta, x[:, 1], t)
+    un, vn = flow.velocity(x[:, 0], x[:, 1] + delta, t)
+    us, vs = flow.velocity(x[:, 0], x[:, 1] - delta, t)
+    h2 = 2.0 * delta
+    jac = np.empty((x.shape[0], 2, 2))  # jac[:, i, j] = ∂V_j / ∂x_i
+    jac[:, 0, 0] = (np.asarray(ue) - uw) / h2
+    jac[:, 0, 1] = (np.asarray(ve) - vw) / h2
+    jac[:, 1, 0] = (np.asarray(un) - us) / h2
+    jac[:, 1, 1] = (np.asarray(vn) - vs) / h2
+    return np.stack([np.asarray(u, dtype=float), np.asarray(v, dtype=float)], 1), jac
+
+
+def _rays(flow, start, t0, tau, speed, M, n, delta):
+    theta = 2 * np.pi * np.arange(M) / M
+    x = np.tile(np.asarray(start, dtype=float), (M, 1))
+    p = np.stack([np.cos(theta), np.sin(theta)], 1)
+    xs = np.empty((n + 1, M, 2))
+    ps = np.empty((n + 1, M, 2))
+    xs[0], ps[0] = x, p
+    h = tau / n
+
+    def rhs(x, p, t):
+        V, jac = _velocity_and_jacobian(flow, x, t, delta)
+        pn = p / np.hypot(p[:, 0], p[:, 1])[:, None]
+        return speed * pn + V, -np.einsum("kij,kj->ki", jac, p)
+
+    t = t0
+    for j in range(n):
+        a1, b1 = rhs(x, p, t)
+        a2, b2 = rhs(x + 0.5 * h * a1, p + 0.5 * h * b1, t + 0.5 * h)
+        a3, b3 = rhs(x + 0.5 * h * a2, p + 0.5 * h * b2, t + 0.5 * h)
+        a4, b4 = rhs(x + h * a3, p + h * b3, t + h)
+        x = x + h / 6 * (a1 + 2 * a2 + 2 * a3 + a4)
+        p = p + h / 6 * (b1 + 2 * b2 + 2 * b3 + b4)
+        p = p / np.hypot(p[:, 0], p[:, 1])[:, None]
+        t += h
+        xs[j + 1], ps[j + 1] = x, p
+    return t0 + h * np.arange(n + 1), xs, ps
+
+
+def start_front(flow: Flow, grid: Grid, start, speed: float, t0: float, radius: float,
+                *, n: int = 24) -> StartFront:
+    """The start front of size ``radius`` (τ = radius / F), halved until it neither touches
+    land nor leaves the domain nor has folded (a caustic)."""
+    h = max(grid.dx, grid.dy)
+    M = int(max(256, np.ceil(2 * np.pi * radius / (0.25 * min(grid.dx, grid.dy)))))
+    delta = 1e-3 * min(grid.dx, grid.dy)
+    tau = radius / speed
+    for _ in range(12):
+        times, xs, ps = _rays(flow, start, t0, tau, speed, M, n, delta)
+        poly = xs[-1]
+        lo = np.array([grid.x[0], grid.y[0]]) + 1.5 * h
+        hi = np.array([grid.x[1], grid.y[1]]) - 1.5 * h
+        inside_domain = bool(((poly > lo) & (poly < hi)).all())
+        if inside_domain and _star_shaped(poly) and not _touches_land(grid, xs, h):
+            break
+        tau *= 0.5
+    else:  # pragma: no cover - a start this close to land was refused by Grid.check_point
+        raise RuntimeError("no start front fits between the start and the nearest land")
+    return StartFront(start=tuple(map(float, start)), t0=t0, tau=tau, speed=speed, times=times,
+                      xs=xs, ps=ps)
+
+
+def _star_shaped(poly: np.ndarray) -> bool:
+    """True when the front's angle about its centroid increases monotonically: no caustic
+    (crossing rays) has formed yet, so every ray still reaches the front."""
+    c = poly.mean(axis=0)
+    ang = np.unwrap(np.arctan2(poly[:, 1] - c[1], poly[:, 0] - c[0]))
+    return bool((np.diff(ang) > 0).all() and ang[-1] - ang[0] < 2 * np.pi)
+
+
+def _touches_land(grid: Grid, xs: np.ndarray, margin: float) -> bool:
+    if grid.land is None or not grid.land.any():
+        return False
+    pts = xs.reshape(-1, 2)
+    lo = pts.min(axis=0) - margin
+    hi = pts.max(axis=0) + margin
+    X, Y = np.meshgrid(grid.xc, grid.yc)
+    box = (X > lo[0]) & (X < hi[0]) & (Y > lo[1]) & (Y < hi[1])
+    if not (box & grid.land).any():
+        return False
+    lx, ly = X[box & grid.land], Y[box & grid.land]
+    d = np.min(np.hypot(pts[:, None, 0] - lx[None], pts[:, None, 1] - ly[None]), axis=0)
+    return bool((d < margin).any() or (_signed_distance_points(xs[-1], np.stack([lx, ly], 1)) < 0).any())
+
+
+@nb.njit(cache=True, fastmath=FASTMATH)
+def _menger(ax, ay, bx, by, cx, cy):
+    # signed curvature of the circle through three points (positive turning left)
+    cross = (bx - ax) * (cy - by) - (by - ay) * (cx - bx)
+    den = np.hypot(bx - ax, by - ay) * np.hypot(cx - bx, cy - by) * np.hypot(cx - ax, cy - ay)
+    return 2.0 * cross / den if den > 0.0 else 0.0
+
+
+@nb.njit(cache=True, fastmath=FASTMATH)
+def _signed_distance_points(poly, pts):
+    """Signed distance of points to the smooth closed curve through the vertices of a
+    counter-clockwise polygon (negative inside; even–odd rule).
+
+    The distance to a chord is corrected by the sagitta of the arc through its end points,
+    ``κ l² t (1 − t) / 2`` with κ from the neighbouring vertices, so the error falls from
+    O(κ l²) to O(κ³ l⁴)."""
+    M = poly.shape[0]
+    kap = np.empty(M)
+    for k in range(M):
+        a = poly[(k - 1) % M]
+        b = poly[k]
+        c = poly[(k + 1) % M]
+        d = poly[(k + 2) % M]
+        kap[k] = 0.5 * (_menger(a[0], a[1], b[0], b[1], c[0], c[1])
+                        + _menger(b[0], b[1], c[0], c[1], d[0], d[1]))
+    out = np.empty(pts.shape[0])
+    for q in range(pts.shape[0]):
+        px = pts[q, 0]
+        py = pts[q, 1]
+        best = np.inf
+        best_t = 0.0
+        best_k = 0
+        inside = False
+        for k in range(M):
+            ax = poly[k, 0]
+            ay = poly[k, 1]
+            bx = poly[(k + 1) % M, 0]
+            by = poly[(k + 1) % M, 1]
+            ex = bx - ax
+            ey = by - ay
+            ll = ex * ex + ey * ey
+            t = 0.0
+            if ll > 0.0:
+                t = min(max(((px - ax) * ex + (py - ay) * ey) / ll, 0.0), 1.0)
+            qx = ax + t * ex - px
+            qy = ay + t * ey - py
+            d = qx * qx + qy * qy
+            if d < best:
+                best = d
+                best_t = t
+                best_k = k
+            if (ay > py) != (by > py):
+                xc = ax + (py - ay) * ex / (by - ay)
+                if px < xc:
+                    inside = not inside
+        k = best_k
+        ex = poly[(k + 1) % M, 0] - poly[k, 0]
+        ey = poly[(k + 1) % M, 1] - poly[k, 1]
+        sag = 0.5 * kap[k] * (ex * ex + ey * ey) * best_t * (1.0 - best_t)
+        d = -np.sqrt(best) if inside else np.sqrt(best)
+        out[q] = d - sag
+    return out
+
+
+def initial_phi(front: StartFront, grid: Grid, width: float) -> np.ndarray:
+    """Signed distance to the start front, clamped to ``±width``, on the cell centres (ny, nx)."""
+    phi = np.full((grid.ny, grid.nx), width)
+    poly = front.polygon
+    lo = poly.min(axis=0) - width
+    hi = poly.max(axis=0) + width
+    i0, i1 = np.searchsorted(grid.xc, [lo[0], hi[0]])
+    j0, j1 = np.searchsorted(grid.yc, [lo[1], hi[1]])
+    X, Y = np.meshgrid(grid.xc[i0:i1], grid.yc[j0:j1])
+    d = _signed_distance_points(poly, np.stack([X.ravel(), Y.ravel()], 1)).reshape(X.shape)
+    phi[j0:j1, i0:i1] = np.clip(d, -width, width)
+    return phi
