@@ -28,6 +28,8 @@ LAND_THRESHOLD = 1.0e29
 # fastmath without "nnan"/"ninf": NaN marks unreached cells and must survive.
 FASTMATH = {"contract", "arcp", "nsz", "afn", "reassoc"}
 _jit = nb.njit(cache=True, fastmath=FASTMATH, nogil=True)
+# the band kernels spread their spans over the cores (rows are independent)
+_pjit = nb.njit(cache=True, fastmath=FASTMATH, nogil=True, parallel=True)
 
 
 @_jit
@@ -38,18 +40,17 @@ def _wall(v, inner):
 
 @_jit
 def _minmod(a, b):
-    if a * b <= 0.0:
-        return 0.0
-    return a if abs(a) < abs(b) else b
+    # the argument of least magnitude if both have one sign, else 0 (branch-free, so that the
+    # loops calling it vectorise)
+    m = a if abs(a) < abs(b) else b
+    return m if a * b > 0.0 else 0.0
 
 
 @_jit
 def _mc(a, b):
-    # monotonised-central limiter applied to the two one-sided differences a, b
-    if a * b <= 0.0:
-        return 0.0
-    s = 1.0 if a > 0.0 else -1.0
-    return s * min(2.0 * abs(a), 2.0 * abs(b), 0.5 * abs(a + b))
+    # monotonised-central limiter: minmod(2a, 2b, (a + b)/2), branch-free
+    c = 0.5 * (a + b)
+    return max(min(2.0 * a, 2.0 * b, c), 0.0) + min(max(2.0 * a, 2.0 * b, c), 0.0)
 
 
 # --------------------------------------------------------------------------- normal motion
@@ -61,10 +62,10 @@ def _godunov(dm, dp):
     return m * m + p * p
 
 
-@_jit
+@_pjit
 def normal_godunov1(src, base, out, spans, h, speed, idx, idy, a, b):
     """First-order Godunov stage for ``φ_t + F|∇φ| = 0``."""
-    for k in range(spans.shape[0]):
+    for k in nb.prange(spans.shape[0]):
         J = spans[k, 0]
         for I in range(spans[k, 1], spans[k, 2]):
             c = src[J, I]
@@ -87,10 +88,10 @@ def _eno2_pair(m2, m1, c, p1, p2, inv):
     return dm, dp
 
 
-@_jit
+@_pjit
 def normal_eno2(src, base, out, spans, h, speed, idx, idy, a, b):
     """Second-order ENO stage for ``φ_t + F|∇φ| = 0``."""
-    for k in range(spans.shape[0]):
+    for k in nb.prange(spans.shape[0]):
         J = spans[k, 0]
         for I in range(spans[k, 1], spans[k, 2]):
             c = src[J, I]
@@ -135,10 +136,10 @@ def _weno5_pair(m3, m2, m1, c, p1, p2, p3, inv):
     return _weno5(d1, d2, d3, d4, d5), _weno5(d6, d5, d4, d3, d2)
 
 
-@_jit
+@_pjit
 def normal_weno5(src, base, out, spans, h, speed, idx, idy, a, b):
     """Fifth-order WENO stage for ``φ_t + F|∇φ| = 0``."""
-    for k in range(spans.shape[0]):
+    for k in nb.prange(spans.shape[0]):
         J = spans[k, 0]
         for I in range(spans[k, 1], spans[k, 2]):
             c = src[J, I]
@@ -164,12 +165,12 @@ def normal_weno5(src, base, out, spans, h, speed, idx, idy, a, b):
 @_jit
 def _face(vel, m2, m1, p1, p2):
     # MC-limited upwind value at the face between m1 and p1 for a face velocity vel
-    if vel >= 0.0:
-        return m1 + 0.5 * _mc(m1 - m2, p1 - m1)
-    return p1 - 0.5 * _mc(p1 - m1, p2 - p1)
+    up = m1 + 0.5 * _mc(m1 - m2, p1 - m1)
+    down = p1 - 0.5 * _mc(p1 - m1, p2 - p1)
+    return up if vel >= 0.0 else down
 
 
-@_jit
+@_pjit
 def advect_mc(src, base, out, spans, h, uf, vf, idx, idy, a, b):
     """TVD (MC limiter) stage for ``φ_t + V·∇φ = 0`` with face-centred velocities.
 
@@ -178,7 +179,7 @@ def advect_mc(src, base, out, spans, h, uf, vf, idx, idy, a, b):
     The rate is ``(u_e (φ_e − φ) − u_w (φ_w − φ)) / dx + (v_n (φ_n − φ) − v_s (φ_s − φ)) / dy``,
     the upwind finite-volume form of ``V·∇φ`` that is exact for linear φ and any V.
     """
-    for k in range(spans.shape[0]):
+    for k in nb.prange(spans.shape[0]):
         J = spans[k, 0]
         for I in range(spans[k, 1], spans[k, 2]):
             c = src[J, I]
@@ -200,38 +201,52 @@ def advect_mc(src, base, out, spans, h, uf, vf, idx, idy, a, b):
 
 
 @_jit
+def _combine(out, rows, slots, w, m, I0, I1):
+    # out[I] = Σ_q w[q] rows[slots[q], I] for I0 <= I < I1, one contiguous stream per slot
+    if m == 1:
+        a = rows[slots[0]]
+        for I in range(I0, I1):
+            out[I] = w[0] * a[I]
+    elif m == 2:
+        a = rows[slots[0]]
+        b = rows[slots[1]]
+        for I in range(I0, I1):
+            out[I] = w[0] * a[I] + w[1] * b[I]
+    else:
+        a = rows[slots[0]]
+        b = rows[slots[1]]
+        c = rows[slots[2]]
+        d = rows[slots[3]]
+        for I in range(I0, I1):
+            out[I] = w[0] * a[I] + w[1] * b[I] + w[2] * c[I] + w[3] * d[I]
+
+
+@_pjit
 def interpolate_faces(stack_u, stack_v, slots, weights, uf, vf, spans):
-    """``uf, vf = Σ_q weights[q] · stack[..., slots[q]]`` on the faces of the band cells (time
-    interpolation between knot snapshots)."""
+    """``uf, vf = Σ_q weights[q] · stack[slots[q]]`` on the faces of the band cells (time
+    interpolation between knot snapshots; ``stack[q]`` is one snapshot, 1, 2 or 4 are used).
+
+    Two spans of one row never share a face; a north face of one row may be the south face of
+    a span of the next row, and both write the same value to it."""
     m = slots.shape[0]
-    for k in range(spans.shape[0]):
+    for k in nb.prange(spans.shape[0]):
         J = spans[k, 0]
         I0 = spans[k, 1]
         I1 = spans[k, 2]
-        for I in range(I0, I1 + 1):
-            acc = 0.0
-            for q in range(m):
-                acc += weights[q] * stack_u[J, I, slots[q]]
-            uf[J, I] = acc
-        for I in range(I0, I1):
-            acc_s = 0.0
-            acc_n = 0.0
-            for q in range(m):
-                acc_s += weights[q] * stack_v[J, I, slots[q]]
-                acc_n += weights[q] * stack_v[J + 1, I, slots[q]]
-            vf[J, I] = acc_s
-            vf[J + 1, I] = acc_n
+        _combine(uf[J], stack_u[:, J], slots, weights, m, I0, I1 + 1)
+        _combine(vf[J], stack_v[:, J], slots, weights, m, I0, I1)
+        _combine(vf[J + 1], stack_v[:, J + 1], slots, weights, m, I0, I1)
 
 
 # --------------------------------------------------------------------------- bookkeeping
-@_jit
+@_pjit
 def record_arrival(old, new, arrival, spans, t, dt):
     """First time each band cell's φ becomes ≤ 0, linear in time inside the step.
 
     ``arrival`` is unpadded (ny, nx), NaN where not reached yet.
     """
     g = GHOST
-    for k in range(spans.shape[0]):
+    for k in nb.prange(spans.shape[0]):
         J = spans[k, 0]
         for I in range(spans[k, 1], spans[k, 2]):
             p1 = new[J, I]

@@ -47,9 +47,9 @@ class FlowSampler:
         vopen[1:-1, :] = water[1:, :] & water[:-1, :]
         self._uopen, self._vopen = uopen, vopen
         NY, NX = ny + 2 * g, nx + 2 * g
-        # slot last: the time interpolation reads the slots of one face contiguously
-        self.stack_u = np.zeros((NY, NX + 1, self.SLOTS))
-        self.stack_v = np.zeros((NY + 1, NX, self.SLOTS))
+        # one snapshot a slot: the time interpolation streams each contiguously
+        self.stack_u = np.zeros((self.SLOTS, NY, NX + 1))
+        self.stack_v = np.zeros((self.SLOTS, NY + 1, NX))
         self._slot_key: list[object] = [None] * self.SLOTS
         self._slot_speed = np.zeros(self.SLOTS)
         self.samples = 0
@@ -82,8 +82,8 @@ class FlowSampler:
                     f"t = {t:g}, a water point; currents must be finite in the water "
                     "(fill or mask the missing values)"
                 )
-        self.stack_u[g : g + ny, g : g + nx + 1, slot] = uu
-        self.stack_v[g : g + ny + 1, g : g + nx, slot] = vv
+        self.stack_u[slot, g : g + ny, g : g + nx + 1] = uu
+        self.stack_v[slot, g : g + ny + 1, g : g + nx] = vv
         self._slot_key[slot] = key
         self._slot_speed[slot] = float(np.hypot(np.abs(uu).max(), np.abs(vv).max()))
         self.samples += 1

@@ -49,7 +49,7 @@ class Settings:
     normal: NormalScheme = ENO2
     advection: AdvectionScheme = MC
     integrator: TimeIntegrator = RK2
-    cfl: float = 0.5
+    cfl: float = 0.8
     band_width: float = 12.0
     start_radius: float = 3.0
     start_fraction: float = 0.05

@@ -20,6 +20,7 @@ from oceanreach.levelset.result import ReachResult
 from oceanreach.levelset.sampling import FlowSampler
 from oceanreach.levelset.settings import Settings
 from oceanreach.levelset.start import _signed_distance_points, initial_phi, start_front
+from oceanreach.levelset.step import NORMAL_KIND, advance
 
 __all__ = ["reach"]
 
@@ -133,31 +134,27 @@ def reach(
     goal_blocks = [_goal_block(grid, gpt) for gpt in goals]
 
     sampler = FlowSampler(flow, grid, tolerance=settings.flow_tolerance)
-    uf = np.zeros(sampler.stack_u.shape[:2])
-    vf = np.zeros(sampler.stack_v.shape[:2])
-    normal = settings.normal.kernel
-    advect = settings.advection.kernel
-    stages = settings.integrator.stages
-    idx, idy = 1.0 / dx, 1.0 / dy
+    uf = np.zeros(sampler.stack_u.shape[1:])
+    vf = np.zeros(sampler.stack_v.shape[1:])
+    kind = NORMAL_KIND[settings.normal.name]
+    stage_a = np.array([a for a, _ in settings.integrator.stages])
+    stage_b = np.array([b for _, b in settings.integrator.stages])
+    geom = np.array([grid.x[0], grid.y[0], dx, dy, nx, ny], dtype=float)
+    goal_xy = np.array(goals, dtype=float).reshape(-1, 2)
+    goal_phi = np.array(goal_phi, dtype=float)
+    goal_time = np.array(goal_time, dtype=float)
     trigger = (max(settings.normal.stencil, settings.advection.stencil) + 1.5) * max(dx, dy)
-
-    def substep(kernel, extra, inp, protected, hstep):
-        src = inp
-        for a, b in stages:
-            dst = next(q for q in range(4) if q not in (protected, inp, src))
-            kernel(buffers[src], buffers[inp], buffers[dst], spans, hstep, *extra, a, b)
-            src = dst
-        return src
 
     t = t0 + disc.tau
     cur = 0
     steps = 0
     rebuilds = 0
     cell_steps = 0
+    band_cells = int(np.sum(spans[:, 2] - spans[:, 1]))
     extra_steps = 0
     stop_reason = "t_max"
     while True:
-        if goals and all(np.isfinite(goal_time)):
+        if goals and np.isfinite(goal_time).all():
             if extra_steps >= 40 or all((np.isfinite(arrival[b]) | ~grid.water[b]).all()
                                         for b in goal_blocks):
                 stop_reason = "goals reached"
@@ -165,35 +162,25 @@ def reach(
             extra_steps += 1
         if t >= t_max - 1e-12 * max(1.0, abs(t_max)):
             break
-        if spans.shape[0] == 0:
+        if band_cells == 0:
             stop_reason = "front stopped"
             break
         vmax = sampler.speed_bound(t, t + h / F)
         dt = min(settings.cfl * h / (F + vmax), t_max - t)
         slots, weights = sampler.at(t + 0.5 * dt)
-        K.interpolate_faces(sampler.stack_u, sampler.stack_v, slots, weights, uf, vf, spans)
-        p = substep(normal, (F, idx, idy), cur, cur, 0.5 * dt)
-        p = substep(advect, (uf, vf, idx, idy), p, cur, dt)
-        p = substep(normal, (F, idx, idy), p, cur, 0.5 * dt)
-        K.record_arrival(buffers[cur], buffers[p], arrival, spans, t, dt)
-        for k, (gx, gy) in enumerate(goals):
-            if np.isfinite(goal_time[k]):
-                continue
-            new = K.bilinear_padded(buffers[p], gx, gy, grid.x[0], grid.y[0], dx, dy, nx, ny)
-            old = goal_phi[k]
-            if new <= 0.0:
-                goal_time[k] = t + dt * (old / (old - new) if old > 0.0 else 0.0)
-            goal_phi[k] = new
-        cell_steps += int(np.sum(spans[:, 2] - spans[:, 1]))
-        cur = p
+        cur, edge_min = advance(buffers, cur, spans, edges, uf, vf, sampler.stack_u,
+                                sampler.stack_v, slots, weights, arrival, goal_xy, goal_phi,
+                                goal_time, geom, t, dt, F, kind, stage_a, stage_b)
+        cell_steps += band_cells
         t += dt
         steps += 1
         if progress is not None:
             progress(t, steps)
         # rebuild the band before the front comes within a stencil of its edge
-        if edges.shape[0] and K.min_abs_at(buffers[cur], edges) < trigger:
+        if edge_min < trigger:
             spans, inband = _band.reinitialise(buffers, cur, water, spans, dist, dx, dy, width)
             edges = _band.edge_cells(spans, inband, water)
+            band_cells = int(np.sum(spans[:, 2] - spans[:, 1]))
             rebuilds += 1
 
     wall = _time.perf_counter() - wall0
