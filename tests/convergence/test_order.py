@@ -16,27 +16,27 @@ local order log2(e(h) / e(h/2)) of the finest pair. Studies:
 * ``norebuild``: fixed R0 and a band wider than the domain (band_width = 2 n cells), so the
   band is never rebuilt.
 
-Findings, RMS error over the 8 goals (fit over the study's grids; local = finest pair; errors on
-h = 1/50, 1/100, 1/200, 1/400):
+Findings (default CFL 0.8), RMS error over the 8 goals (fit over the study's grids; local =
+finest pair; errors on h = 1/50, 1/100, 1/200, 1/400):
 
 ==========  ========  ====  =====  ==========================================
 study       preset    fit   local  RMS error
 ==========  ========  ====  =====  ==========================================
-preset      fast      1.15  1.08   1.21e-2  5.18e-3  2.45e-3
-preset      default   2.23  2.08   1.60e-3  3.07e-4  7.27e-5
-preset      accurate  2.05  2.02   2.80e-4  6.60e-5  1.63e-5
-r0          fast      1.14  1.02   1.21e-2  4.60e-3  2.23e-3  1.10e-3
-r0          default   2.22  2.00   1.60e-3  2.46e-4  6.00e-5  1.50e-5
-r0          accurate  2.19  2.03   2.80e-4  6.12e-5  1.24e-5  3.03e-6
-r0-band8    fast      1.06  1.01   1.01e-2  4.52e-3  2.22e-3  1.10e-3
-r0-band8    default   1.91  1.48   1.15e-3  2.35e-4  6.12e-5  2.19e-5
-r0-band8    accurate  2.13  2.06   2.39e-4  6.32e-5  1.24e-5  2.98e-6
-r0-band16   fast      1.22  1.02   1.43e-2  4.76e-3  2.23e-3  1.10e-3
-r0-band16   default   2.30  2.00   1.89e-3  2.56e-4  6.05e-5  1.51e-5
-r0-band16   accurate  2.23  2.03   3.04e-4  6.10e-5  1.24e-5  3.02e-6
-norebuild   fast      1.44  1.44   2.01e-2  7.41e-3  2.73e-3
-norebuild   default   2.57  2.50   2.28e-3  3.62e-4  6.41e-5
-norebuild   accurate  2.48  2.31   3.83e-4  6.13e-5  1.24e-5
+preset      fast      1.09   1.05   1.07e-2  4.91e-3  2.38e-3
+preset      default   2.22   2.07   1.58e-3  3.07e-4  7.29e-5
+preset      accurate  2.05   2.02   2.80e-4  6.60e-5  1.63e-5
+r0          fast      1.10   1.01   1.07e-2  4.42e-3  2.16e-3  1.07e-3
+r0          default   2.22   2.00   1.58e-3  2.47e-4  6.03e-5  1.51e-5
+r0          accurate  2.19   2.03   2.80e-4  6.12e-5  1.24e-5  3.03e-6
+r0-band8    fast      1.05   1.01   9.44e-3  4.37e-3  2.15e-3  1.07e-3
+r0-band8    default   1.93   1.53   1.15e-3  2.37e-4  6.12e-5  2.12e-5
+r0-band8    accurate  2.13   2.06   2.39e-4  6.32e-5  1.24e-5  2.98e-6
+r0-band16   fast      1.17   1.02   1.24e-2  4.51e-3  2.17e-3  1.07e-3
+r0-band16   default   2.29   2.01   1.86e-3  2.57e-4  6.08e-5  1.51e-5
+r0-band16   accurate  2.23   2.03   3.04e-4  6.10e-5  1.24e-5  3.02e-6
+norebuild   fast      1.38   1.34   1.67e-2  6.18e-3  2.44e-3
+norebuild   default   2.56   2.46   2.22e-3  3.52e-4  6.41e-5
+norebuild   accurate  2.48   2.31   3.83e-4  6.13e-5  1.24e-5
 ==========  ========  ====  =====  ==========================================
 
 "fast" (Godunov, Euler) is first order, "default" (ENO2, SSP-RK2) and "accurate" (WENO5,
@@ -46,7 +46,7 @@ size computed by characteristics (a disc of 3 cells, shrinking with h, capped ev
 below first order), and the rebuild's curvature correction of the chords and quadratic
 crossings (distances to the chords of a convex front are too large by their sagitta, O(h²) per
 rebuild, O(h) over a solve). With the narrowest band (8 cells) the default preset's finest pair
-drops to 1.5: the rebuilds are then twice as frequent and their O(h³) residue shows.
+drops to 1.53: the rebuilds are then twice as frequent and their O(h³) residue shows.
 """
 
 import numpy as np
@@ -77,20 +77,20 @@ STUDIES = {
 # local ≥ measured − 0.15 (the order is a derived quantity of a few errors: a 0.1 margin is a
 # 7 % change of an error ratio of 2), and e(finest) ≤ 1.5 × measured.
 MEASURED = {
-    ("preset", "fast"): (1.15, 1.08, 2.45e-3),
-    ("preset", "default"): (2.23, 2.08, 7.27e-5),
+    ("preset", "fast"): (1.09, 1.05, 2.38e-3),
+    ("preset", "default"): (2.22, 2.07, 7.29e-5),
     ("preset", "accurate"): (2.05, 2.02, 1.63e-5),
-    ("r0", "fast"): (1.14, 1.02, 1.10e-3),
-    ("r0", "default"): (2.22, 2.00, 1.50e-5),
+    ("r0", "fast"): (1.10, 1.01, 1.07e-3),
+    ("r0", "default"): (2.22, 2.00, 1.51e-5),
     ("r0", "accurate"): (2.19, 2.03, 3.03e-6),
-    ("r0-band8", "fast"): (1.06, 1.01, 1.10e-3),
-    ("r0-band8", "default"): (1.91, 1.48, 2.19e-5),
+    ("r0-band8", "fast"): (1.05, 1.01, 1.07e-3),
+    ("r0-band8", "default"): (1.93, 1.53, 2.12e-5),
     ("r0-band8", "accurate"): (2.13, 2.06, 2.98e-6),
-    ("r0-band16", "fast"): (1.22, 1.02, 1.10e-3),
-    ("r0-band16", "default"): (2.30, 2.00, 1.51e-5),
+    ("r0-band16", "fast"): (1.17, 1.02, 1.07e-3),
+    ("r0-band16", "default"): (2.29, 2.01, 1.51e-5),
     ("r0-band16", "accurate"): (2.23, 2.03, 3.02e-6),
-    ("norebuild", "fast"): (1.44, 1.44, 2.73e-3),
-    ("norebuild", "default"): (2.57, 2.50, 6.41e-5),
+    ("norebuild", "fast"): (1.38, 1.34, 2.44e-3),
+    ("norebuild", "default"): (2.56, 2.46, 6.41e-5),
     ("norebuild", "accurate"): (2.48, 2.31, 1.24e-5),
 }
 

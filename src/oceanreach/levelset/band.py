@@ -272,16 +272,16 @@ def reinitialise(buffers, cur, water, spans, dist, dx, dy, width):
         j1 = min(int(np.ceil(max(ay, by) / dy)) + rj, NY - 1)
         for J in range(j0, j1 + 1):
             py = J * dy - ay
+            drow = dist[J]
+            prow = phi[J]
             for I in range(i0, i1 + 1):
                 px = I * dx - ax
                 t = min(max((px * ex + py * ey) * inv, 0.0), 1.0)
                 qx = px - t * ex
                 qy = py - t * ey
-                sigma = 1.0 if phi[J, I] > 0.0 else -1.0
-                d = np.sqrt(qx * qx + qy * qy) - sigma * half_kl2 * t * (1.0 - t)
-                d = max(d, 0.0)
-                if d < dist[J, I]:
-                    dist[J, I] = d
+                sigma = 1.0 if prow[I] > 0.0 else -1.0
+                d = max(np.sqrt(qx * qx + qy * qy) - sigma * half_kl2 * t * (1.0 - t), 0.0)
+                drow[I] = min(drow[I], d)
     # pass 2: the cells within width of the front, each once
     cap = max(16, seg.shape[0] * 8 + 16)
     touched = np.empty((cap, 2), dtype=np.int64)

@@ -112,18 +112,20 @@ class StartFront:
 
 
 def _velocity_and_jacobian(flow: Flow, x: np.ndarray, t: float, delta: float):
-    u, v = flow.velocity(x[:, 0], x[:, 1], t)
-    ue, ve = flow.velocity(x[:, 0] + delta, x[:, 1], t)
-    uw, vw = flow.velocity(x[:, 0] - delta, x[:, 1], t)
-    un, vn = flow.velocity(x[:, 0], x[:, 1] + delta, t)
-    us, vs = flow.velocity(x[:, 0], x[:, 1] - delta, t)
+    # the point and its four neighbours at ±delta in one call of the flow
+    M = x.shape[0]
+    offs = np.array([[0.0, 0.0], [delta, 0.0], [-delta, 0.0], [0.0, delta], [0.0, -delta]])
+    pts = (x[None, :, :] + offs[:, None, :]).reshape(-1, 2)
+    u, v = flow.velocity(pts[:, 0], pts[:, 1], t)
+    u = np.asarray(u, dtype=float).reshape(5, M)
+    v = np.asarray(v, dtype=float).reshape(5, M)
     h2 = 2.0 * delta
-    jac = np.empty((x.shape[0], 2, 2))  # jac[:, i, j] = ∂V_j / ∂x_i
-    jac[:, 0, 0] = (np.asarray(ue) - uw) / h2
-    jac[:, 0, 1] = (np.asarray(ve) - vw) / h2
-    jac[:, 1, 0] = (np.asarray(un) - us) / h2
-    jac[:, 1, 1] = (np.asarray(vn) - vs) / h2
-    return np.stack([np.asarray(u, dtype=float), np.asarray(v, dtype=float)], 1), jac
+    jac = np.empty((M, 2, 2))  # jac[:, i, j] = ∂V_j / ∂x_i
+    jac[:, 0, 0] = (u[1] - u[2]) / h2
+    jac[:, 0, 1] = (v[1] - v[2]) / h2
+    jac[:, 1, 0] = (u[3] - u[4]) / h2
+    jac[:, 1, 1] = (v[3] - v[4]) / h2
+    return np.stack([u[0], v[0]], 1), jac
 
 
 def _rays(flow, start, t0, tau, speed, M, n, delta):

@@ -107,22 +107,35 @@ class _Field:
         return out
 
 
-def _ridge_branch(result: ReachResult, field: _Field, goal) -> tuple[np.ndarray | None, bool]:
-    """At a goal on a ridge of T, the normal of the earliest-reached side; (None, True) else."""
-    h = 0.75 * min(result.grid.dx, result.grid.dy)
-    best, normals = None, []
-    for ox, oy in ((h, 0), (-h, 0), (0, h), (0, -h)):
+def _normals_around(field: _Field, goal, offset: float):
+    out = []
+    for ox, oy in ((offset, 0), (-offset, 0), (0, offset), (0, -offset)):
         T, gx, gy = field(goal[0] + ox, goal[1] + oy)
         if np.isfinite(T) and np.hypot(gx, gy) > 0:
-            n = np.array([gx, gy]) / np.hypot(gx, gy)
-            normals.append(n)
-            if best is None or T < best[0]:
-                best = (T, n)
-    if len(normals) < 2:
+            out.append((T, np.array([gx, gy]) / np.hypot(gx, gy)))
+    return out
+
+
+def _spread(normals) -> float:
+    """Largest angle between two of the normals."""
+    dots = [float(np.dot(a, b)) for _, a in normals for _, b in normals]
+    return float(np.arccos(np.clip(min(dots), -1.0, 1.0))) if dots else 0.0
+
+
+def _ridge_branch(result: ReachResult, field: _Field, goal) -> tuple[np.ndarray | None, bool]:
+    """At a goal where two optimal routes meet (a ridge of T), the normal of the side reached
+    first; ``(None, True)`` elsewhere.
+
+    Across a ridge the normal jumps: its spread around the goal stays the same when the probe
+    distance doubles, where a smooth field's spread would double with it."""
+    h = min(result.grid.dx, result.grid.dy)
+    near = _normals_around(field, goal, 0.75 * h)
+    far = _normals_around(field, goal, 1.5 * h)
+    if len(near) < 2 or len(far) < 2:
         return None, True
-    spread = min(float(np.dot(a, b)) for a in normals for b in normals)
-    if spread < 0.5:  # normals more than 60° apart: two optimal routes meet here
-        return best[1], False
+    s_near, s_far = _spread(near), _spread(far)
+    if s_near > np.radians(10.0) and s_far < 1.5 * s_near:
+        return min(near, key=lambda tn: tn[0])[1], False
     return None, True
 
 
