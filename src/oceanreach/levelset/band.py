@@ -241,6 +241,61 @@ def front_segments(phi, spans, dx, dy):
 
 
 @_jit
+def _slab(y, ay, ax, cx, cy, lo, hi):
+    # the x interval where lo <= (x − ax) cx + (y − ay) cy <= hi on the line at height y
+    r = (y - ay) * cy
+    if abs(cx) < 1e-12:
+        if lo <= r <= hi:
+            return -np.inf, np.inf
+        return np.inf, -np.inf
+    x1 = ax + (lo - r) / cx
+    x2 = ax + (hi - r) / cx
+    return min(x1, x2), max(x1, x2)
+
+
+@_jit
+def _region(ax, ay, bx, by, kappa, dx, dy, width):
+    """Where the cells a segment can be nearest to lie: ``(strip, j0, j1, ux, uy, ll, mt)``.
+
+    A segment of a smooth front (curvature known and small against the band: |κ| w < 0.3) is
+    nearest only to cells in its perpendicular strip, widened along the front by the gap the
+    turning front leaves between neighbouring strips at distance w (≈ w l |κ| / 2) and a cell
+    and a half; elsewhere (corners, land, saddles: κ unknown) the whole box within w."""
+    ex = bx - ax
+    ey = by - ay
+    ll = np.sqrt(ex * ex + ey * ey)
+    strip = kappa != 0.0 and abs(kappa) * width < 0.3 and ll > 0.0
+    if strip:
+        ux = ex / ll
+        uy = ey / ll
+        mt = 1.5 * max(dx, dy) + 0.5 * width * ll * abs(kappa)
+        ymin = np.inf
+        ymax = -np.inf
+        for ta in (-mt, ll + mt):
+            for na in (-width, width):
+                yy = ay + ta * uy + na * ux
+                ymin = min(ymin, yy)
+                ymax = max(ymax, yy)
+        return True, int(np.floor(ymin / dy)), int(np.ceil(ymax / dy)), ux, uy, ll, mt
+    return (False, int(np.floor((min(ay, by) - width) / dy)), int(np.ceil((max(ay, by) + width) / dy)),
+            0.0, 0.0, ll, 0.0)
+
+
+@_jit
+def _columns(J, ax, ay, bx, by, strip, ux, uy, ll, mt, dx, dy, width, NX):
+    """The cells ``i0 … i1`` of row J that the segment's region covers."""
+    lo = min(ax, bx) - width
+    hi = max(ax, bx) + width
+    if strip:
+        y = J * dy
+        a0, a1 = _slab(y, ay, ax, ux, uy, -mt, ll + mt)   # along the segment
+        b0, b1 = _slab(y, ay, ax, -uy, ux, -width, width)  # across it
+        lo = max(lo, a0, b0)
+        hi = min(hi, a1, b1)
+    return max(int(np.ceil(lo / dx)), 0), min(int(np.floor(hi / dx)), NX - 1)
+
+
+@_jit
 def reinitialise(buffers, cur, water, spans, dist, dx, dy, width):
     """Rebuild the band around the zero level of ``buffers[cur]``.
 
@@ -252,8 +307,6 @@ def reinitialise(buffers, cur, water, spans, dist, dx, dy, width):
     phi = buffers[cur]
     NY, NX = phi.shape
     seg = front_segments(phi, spans, dx, dy)
-    ri = int(np.ceil(width / dx))
-    rj = int(np.ceil(width / dy))
     # pass 1: distance to the nearest arc. A chord of length l through two points of a front of
     # curvature κ misses the front by e(t) = κ l² t (1 − t) / 2 at parameter t, towards φ > 0;
     # without this correction every rebuild would delay a convex front by its sagitta, an O(h)
@@ -262,15 +315,13 @@ def reinitialise(buffers, cur, water, spans, dist, dx, dy, width):
         ax, ay, bx, by, kappa = seg[s, 0], seg[s, 1], seg[s, 2], seg[s, 3], seg[s, 4]
         ex = bx - ax
         ey = by - ay
-        ll = ex * ex + ey * ey
-        inv = 1.0 / ll if ll > 0.0 else 0.0
-        half_kl2 = 0.5 * kappa * ll
+        ll2 = ex * ex + ey * ey
+        inv = 1.0 / ll2 if ll2 > 0.0 else 0.0
+        half_kl2 = 0.5 * kappa * ll2
+        strip, j0, j1, ux, uy, ll, mt = _region(ax, ay, bx, by, kappa, dx, dy, width)
         # cell (J, I) has its centre at (I, J) * (dx, dy) in these coordinates
-        i0 = max(int(np.floor(min(ax, bx) / dx)) - ri, 0)
-        i1 = min(int(np.ceil(max(ax, bx) / dx)) + ri, NX - 1)
-        j0 = max(int(np.floor(min(ay, by) / dy)) - rj, 0)
-        j1 = min(int(np.ceil(max(ay, by) / dy)) + rj, NY - 1)
-        for J in range(j0, j1 + 1):
+        for J in range(max(j0, 0), min(j1, NY - 1) + 1):
+            i0, i1 = _columns(J, ax, ay, bx, by, strip, ux, uy, ll, mt, dx, dy, width, NX)
             py = J * dy - ay
             drow = dist[J]
             prow = phi[J]
@@ -287,12 +338,10 @@ def reinitialise(buffers, cur, water, spans, dist, dx, dy, width):
     touched = np.empty((cap, 2), dtype=np.int64)
     nt = 0
     for s in range(seg.shape[0]):
-        ax, ay, bx, by = seg[s, 0], seg[s, 1], seg[s, 2], seg[s, 3]
-        i0 = max(int(np.floor(min(ax, bx) / dx)) - ri, 0)
-        i1 = min(int(np.ceil(max(ax, bx) / dx)) + ri, NX - 1)
-        j0 = max(int(np.floor(min(ay, by) / dy)) - rj, 0)
-        j1 = min(int(np.ceil(max(ay, by) / dy)) + rj, NY - 1)
-        for J in range(j0, j1 + 1):
+        ax, ay, bx, by, kappa = seg[s, 0], seg[s, 1], seg[s, 2], seg[s, 3], seg[s, 4]
+        strip, j0, j1, ux, uy, ll, mt = _region(ax, ay, bx, by, kappa, dx, dy, width)
+        for J in range(max(j0, 0), min(j1, NY - 1) + 1):
+            i0, i1 = _columns(J, ax, ay, bx, by, strip, ux, uy, ll, mt, dx, dy, width, NX)
             for I in range(i0, i1 + 1):
                 d = dist[J, I]
                 if d < 0.0:
