@@ -20,6 +20,14 @@ class InvalidInput(PlanningError, ValueError):
 class FlowError(PlanningError, ValueError):
     """A flow cannot be evaluated where or when it is needed (NaN, outside its span)."""
 
+    @classmethod
+    def not_finite(cls, component: str, value: float, x: float, y: float, t: float) -> FlowError:
+        """The error for a missing current where the vehicle may go."""
+        return cls(
+            f"flow component {component} is {value} at (x, y) = ({x:g}, {y:g}), t = {t:g}, a "
+            "water point; currents must be finite in the water (fill or mask the missing values)"
+        )
+
 
 class UnreachableGoal(PlanningError):
     """A goal was not reached by the front before ``t_max``.

@@ -77,11 +77,7 @@ class FlowSampler:
                 j, i = np.argwhere(bad)[0]
                 xs = grid.xf if name == "u" else grid.xc
                 ys = grid.yc if name == "u" else grid.yf
-                raise FlowError(
-                    f"flow component {name} is {arr[j, i]} at (x, y) = ({xs[i]:g}, {ys[j]:g}), "
-                    f"t = {t:g}, a water point; currents must be finite in the water "
-                    "(fill or mask the missing values)"
-                )
+                raise FlowError.not_finite(name, arr[j, i], xs[i], ys[j], t)
         self.stack_u[slot, g : g + ny, g : g + nx + 1] = uu
         self.stack_v[slot, g : g + ny + 1, g : g + nx] = vv
         self._slot_key[slot] = key

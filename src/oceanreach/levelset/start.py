@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numba as nb
 import numpy as np
 
+from oceanreach.errors import FlowError
 from oceanreach.flows.base import Flow
 from oceanreach.grid import Grid
 from oceanreach.levelset.kernels import FASTMATH
@@ -119,6 +120,12 @@ def _velocity_and_jacobian(flow: Flow, x: np.ndarray, t: float, delta: float):
     u, v = flow.velocity(pts[:, 0], pts[:, 1], t)
     u = np.asarray(u, dtype=float).reshape(5, M)
     v = np.asarray(v, dtype=float).reshape(5, M)
+    for name, comp in (("u", u), ("v", v)):
+        bad = ~np.isfinite(comp)
+        if bad.any():
+            q, k = np.argwhere(bad)[0]
+            p = x[k] + offs[q]
+            raise FlowError.not_finite(name, comp[q, k], p[0], p[1], t)
     h2 = 2.0 * delta
     jac = np.empty((M, 2, 2))  # jac[:, i, j] = ∂V_j / ∂x_i
     jac[:, 0, 0] = (u[1] - u[2]) / h2
