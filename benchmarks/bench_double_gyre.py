@@ -6,7 +6,9 @@ and per grid cell-step, the arrival time and its difference from the reference (
 preset on 801×401); then hj_reachability (WENO5, TVD-RK3; start disc of 3 cells) on the same
 grids in the same process, and the speed ratio.
 
-    python benchmarks/bench_double_gyre.py [--no-peer] [--repeat N]
+    python benchmarks/bench_double_gyre.py [--no-peer] [--repeat N] [--peer-repeat N]
+
+Wall times are the best of N solves (default 3 each).
 """
 
 from __future__ import annotations
@@ -66,8 +68,10 @@ def main() -> None:
     sys.path.insert(0, str(Path(__file__).parent))
     from peer_hj import solve_hj
 
+    peer_repeat = int(sys.argv[sys.argv.index("--peer-repeat") + 1]) if "--peer-repeat" in sys.argv else 3
     for shape in SHAPES:
-        p = solve_hj(shape)
+        # the best of several solves, as for ours (wall times on shared machines vary by ±40 %)
+        p = min((solve_hj(shape) for _ in range(peer_repeat)), key=lambda r: r["solve_s"])
         ratio = p["solve_s"] / rows[("default", shape)]["wall"]
         print(f"{'hj_reachability WENO5':<22}{shape[0]}x{shape[1]:<5}{p['steps']:>7}"
               f"{p['solve_s']:>9.3f}{'':>9}{p['ns_per_cell_step']:>9.1f}{'':>8}"
