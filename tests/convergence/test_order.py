@@ -22,21 +22,21 @@ finest pair; errors on h = 1/50, 1/100, 1/200, 1/400):
 ==========  ========  ====  =====  ==========================================
 study       preset    fit   local  RMS error
 ==========  ========  ====  =====  ==========================================
-preset      fast      1.09   1.05   1.07e-2  4.91e-3  2.38e-3
-preset      default   2.22   2.07   1.58e-3  3.07e-4  7.29e-5
-preset      accurate  2.05   2.02   2.80e-4  6.60e-5  1.63e-5
-r0          fast      1.10   1.01   1.07e-2  4.42e-3  2.16e-3  1.07e-3
-r0          default   2.22   2.00   1.58e-3  2.47e-4  6.03e-5  1.51e-5
-r0          accurate  2.19   2.03   2.80e-4  6.12e-5  1.24e-5  3.03e-6
-r0-band8    fast      1.05   1.01   9.44e-3  4.37e-3  2.15e-3  1.07e-3
-r0-band8    default   1.93   1.53   1.15e-3  2.37e-4  6.12e-5  2.12e-5
-r0-band8    accurate  2.13   2.06   2.39e-4  6.32e-5  1.24e-5  2.98e-6
-r0-band16   fast      1.17   1.02   1.24e-2  4.51e-3  2.17e-3  1.07e-3
-r0-band16   default   2.29   2.01   1.86e-3  2.57e-4  6.08e-5  1.51e-5
-r0-band16   accurate  2.23   2.03   3.04e-4  6.10e-5  1.24e-5  3.02e-6
-norebuild   fast      1.38   1.34   1.67e-2  6.18e-3  2.44e-3
-norebuild   default   2.56   2.46   2.22e-3  3.52e-4  6.41e-5
-norebuild   accurate  2.48   2.31   3.83e-4  6.13e-5  1.24e-5
+preset      fast      0.98   1.02   9.21e-3  4.80e-3  2.37e-3
+preset      default   2.18   2.12   1.49e-3  3.14e-4  7.25e-5
+preset      accurate  2.04   1.99   2.74e-4  6.41e-5  1.61e-5
+r0          fast      1.03   1.01   9.21e-3  4.37e-3  2.15e-3  1.07e-3
+r0          default   2.20   2.01   1.49e-3  2.51e-4  6.02e-5  1.49e-5
+r0          accurate  2.18   2.05   2.74e-4  6.09e-5  1.25e-5  3.00e-6
+r0-band8    fast      1.02   1.01   8.92e-3  4.34e-3  2.15e-3  1.07e-3
+r0-band8    default   2.07   1.84   1.25e-3  2.38e-4  5.90e-5  1.65e-5
+r0-band8    accurate  2.13   2.04   2.32e-4  6.26e-5  1.21e-5  2.95e-6
+r0-band16   fast      1.06   1.01   9.73e-3  4.39e-3  2.16e-3  1.07e-3
+r0-band16   default   2.23   2.01   1.61e-3  2.61e-4  6.08e-5  1.51e-5
+r0-band16   accurate  2.24   2.04   3.09e-4  6.09e-5  1.24e-5  3.00e-6
+norebuild   fast      1.14   1.06   1.08e-2  4.64e-3  2.23e-3
+norebuild   default   2.49   2.27   1.98e-3  3.02e-4  6.27e-5
+norebuild   accurate  2.48   2.31   3.85e-4  6.13e-5  1.24e-5
 ==========  ========  ====  =====  ==========================================
 
 "fast" (Godunov, Euler) is first order, "default" (ENO2, SSP-RK2) and "accurate" (WENO5,
@@ -46,7 +46,7 @@ size computed by characteristics (a disc of 3 cells, shrinking with h, capped ev
 below first order), and the rebuild's curvature correction of the chords and quadratic
 crossings (distances to the chords of a convex front are too large by their sagitta, O(h²) per
 rebuild, O(h) over a solve). With the narrowest band (8 cells) the default preset's finest pair
-drops to 1.53: the rebuilds are then twice as frequent and their O(h³) residue shows.
+drops to 1.84: the rebuilds are then twice as frequent and their O(h³) residue shows.
 """
 
 import numpy as np
@@ -77,20 +77,20 @@ STUDIES = {
 # local ≥ measured − 0.15 (the order is a derived quantity of a few errors: a 0.1 margin is a
 # 7 % change of an error ratio of 2), and e(finest) ≤ 1.5 × measured.
 MEASURED = {
-    ("preset", "fast"): (1.09, 1.05, 2.38e-3),
-    ("preset", "default"): (2.22, 2.07, 7.29e-5),
-    ("preset", "accurate"): (2.05, 2.02, 1.63e-5),
-    ("r0", "fast"): (1.10, 1.01, 1.07e-3),
-    ("r0", "default"): (2.22, 2.00, 1.51e-5),
-    ("r0", "accurate"): (2.19, 2.03, 3.03e-6),
-    ("r0-band8", "fast"): (1.05, 1.01, 1.07e-3),
-    ("r0-band8", "default"): (1.93, 1.53, 2.12e-5),
-    ("r0-band8", "accurate"): (2.13, 2.06, 2.98e-6),
-    ("r0-band16", "fast"): (1.17, 1.02, 1.07e-3),
-    ("r0-band16", "default"): (2.29, 2.01, 1.51e-5),
-    ("r0-band16", "accurate"): (2.23, 2.03, 3.02e-6),
-    ("norebuild", "fast"): (1.38, 1.34, 2.44e-3),
-    ("norebuild", "default"): (2.56, 2.46, 6.41e-5),
+    ("preset", "fast"): (0.98, 1.02, 2.37e-3),
+    ("preset", "default"): (2.18, 2.12, 7.25e-5),
+    ("preset", "accurate"): (2.04, 1.99, 1.61e-5),
+    ("r0", "fast"): (1.03, 1.01, 1.07e-3),
+    ("r0", "default"): (2.20, 2.01, 1.49e-5),
+    ("r0", "accurate"): (2.18, 2.05, 3.00e-6),
+    ("r0-band8", "fast"): (1.02, 1.01, 1.07e-3),
+    ("r0-band8", "default"): (2.07, 1.84, 1.65e-5),
+    ("r0-band8", "accurate"): (2.13, 2.04, 2.95e-6),
+    ("r0-band16", "fast"): (1.06, 1.01, 1.07e-3),
+    ("r0-band16", "default"): (2.23, 2.01, 1.51e-5),
+    ("r0-band16", "accurate"): (2.24, 2.04, 3.00e-6),
+    ("norebuild", "fast"): (1.14, 1.06, 2.23e-3),
+    ("norebuild", "default"): (2.49, 2.27, 6.27e-5),
     ("norebuild", "accurate"): (2.48, 2.31, 1.24e-5),
 }
 

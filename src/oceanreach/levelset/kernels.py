@@ -240,20 +240,25 @@ def interpolate_faces(stack_u, stack_v, slots, weights, uf, vf, spans):
 
 # --------------------------------------------------------------------------- bookkeeping
 @_pjit
-def record_arrival(old, new, arrival, spans, t, dt):
-    """First time each band cell's φ becomes ≤ 0, linear in time inside the step.
+def record_arrival(prev, mid, ahead, theta, arrival, spans, t, dt):
+    """The level set at ``t + dt``, ``prev ← mid + θ (ahead − mid)``, and the first time each
+    band cell's φ becomes ≤ 0, linear in time inside the step.
 
-    ``arrival`` is unpadded (ny, nx), NaN where not reached yet.
+    ``mid`` is the state after the advection substep and ``ahead`` the state a normal substep
+    of ``dt/2 + dt_next/2`` later; the state at ``t + dt`` lies ``θ = dt / (dt + dt_next)`` of
+    the way (normal motion changes φ linearly in time where φ is a distance). ``prev`` holds the
+    state at ``t`` on entry. ``arrival`` is unpadded (ny, nx), NaN where not reached yet.
     """
     g = GHOST
     for k in nb.prange(spans.shape[0]):
         J = spans[k, 0]
         for I in range(spans[k, 1], spans[k, 2]):
-            p1 = new[J, I]
+            p0 = prev[J, I]
+            p1 = mid[J, I] + theta * (ahead[J, I] - mid[J, I])
+            prev[J, I] = p1
             if p1 <= 0.0 and np.isnan(arrival[J - g, I - g]):
-                p0 = old[J, I]
-                theta = p0 / (p0 - p1) if p0 > 0.0 else 0.0
-                arrival[J - g, I - g] = t + dt * theta
+                frac = p0 / (p0 - p1) if p0 > 0.0 else 0.0
+                arrival[J - g, I - g] = t + dt * frac
 
 
 @_jit

@@ -20,7 +20,7 @@ from oceanreach.levelset.result import ReachResult
 from oceanreach.levelset.sampling import FlowSampler
 from oceanreach.levelset.settings import Settings
 from oceanreach.levelset.start import _signed_distance_points, initial_phi, start_front
-from oceanreach.levelset.step import NORMAL_KIND, advance
+from oceanreach.levelset.step import NORMAL_KIND, advance, first_half_step
 
 __all__ = ["reach"]
 
@@ -145,8 +145,16 @@ def reach(
     goal_time = np.array(goal_time, dtype=float)
     trigger = (max(settings.normal.stencil, settings.advection.stencil) + 1.5) * max(dx, dy)
 
+    def time_step(t):
+        # the CFL step with F + |V| (Eq. A.2's advection) and √2 F (a full step of normal
+        # motion across a diagonal), never past t_max
+        vmax = sampler.speed_bound(t, t + h / F)
+        return min(settings.cfl * h / max(F + vmax, np.sqrt(2.0) * F), t_max - t)
+
     t = t0 + disc.tau
-    cur = 0
+    level = buffers[0].copy()  # the level set at the time levels, for the records
+    dt = time_step(t)
+    cur = first_half_step(buffers, 0, spans, dt, F, dx, dy, kind, stage_a, stage_b)
     steps = 0
     rebuilds = 0
     cell_steps = 0
@@ -165,14 +173,14 @@ def reach(
         if band_cells == 0:
             stop_reason = "front stopped"
             break
-        vmax = sampler.speed_bound(t, t + h / F)
-        dt = min(settings.cfl * h / (F + vmax), t_max - t)
+        dt_next = time_step(t + dt)
         slots, weights = sampler.at(t + 0.5 * dt)
-        cur, edge_min = advance(buffers, cur, spans, edges, uf, vf, sampler.stack_u,
+        cur, edge_min = advance(buffers, cur, level, spans, edges, uf, vf, sampler.stack_u,
                                 sampler.stack_v, slots, weights, arrival, goal_xy, goal_phi,
-                                goal_time, geom, t, dt, F, kind, stage_a, stage_b)
+                                goal_time, geom, t, dt, dt_next, F, kind, stage_a, stage_b)
         cell_steps += band_cells
         t += dt
+        dt = dt_next
         steps += 1
         if progress is not None:
             progress(t, steps)
@@ -191,7 +199,7 @@ def reach(
         stats={
             "steps": steps, "rebuilds": rebuilds, "active_cell_steps": cell_steps,
             "flow_samples": sampler.samples, "wall_s": wall, "stop": stop_reason,
-            "dt_last": float(dt) if steps else float("nan"),
+            "dt_last": float(dt),
         },
     )
     missing = [k for k, v in enumerate(goal_time) if not np.isfinite(v)]

@@ -1,10 +1,20 @@
-"""One fractional step (Eq. A.1–A.3) as a single compiled call.
+"""The fractional steps (Eq. A.1–A.3), one compiled call per step.
 
-Half a step of normal motion, a full step of advection with the flow at ``t + Δt/2``, half a
-step of normal motion, each by the SSP Runge–Kutta stages of the settings; then the arrival
-times of the cells the front crossed, the goals' level-set values, and the smallest ``|φ|`` on
-the band's edge (the rebuild criterion). One call per step keeps the interpreter out of the
-loop: the step's dozen kernels would otherwise cost tens of microseconds of calls.
+Step k of Appendix A maps the level set ``P_k`` at ``t_k`` to
+``P_{k+1} = N(Δt_k/2) A(Δt_k) N(Δt_k/2) P_k``: half a step of normal motion, a step of
+advection with the flow at ``t_k + Δt_k/2``, half a step of normal motion. The second half step
+of step k and the first of step k+1 are consecutive normal motions, so they are done as one,
+``N(Δt_k/2 + Δt_{k+1}/2)``: the solver evolves ``Q_k = N(Δt_k/2) P_k`` by
+
+    R_k = A(Δt_k) Q_k,      Q_{k+1} = N(Δt_k/2 + Δt_{k+1}/2) R_k,
+
+two substeps a step instead of three, each by the SSP Runge–Kutta stages of the settings. The
+level set at the time levels, needed only where the front is recorded, is
+``P_{k+1} = N(Δt_k/2) R_k = R_k + θ (Q_{k+1} − R_k)``, θ = Δt_k / (Δt_k + Δt_{k+1}): normal
+motion changes a distance function linearly in time. After the substeps the call records the
+arrival times of the cells the front crossed, the goals' level-set values, and the smallest
+``|φ|`` on the band's edge (the rebuild criterion). One call per step keeps the interpreter out
+of the loop.
 """
 
 from __future__ import annotations
@@ -14,7 +24,7 @@ import numpy as np
 
 from oceanreach.levelset import kernels as K
 
-__all__ = ["NORMAL_KIND", "advance"]
+__all__ = ["NORMAL_KIND", "advance", "first_half_step"]
 
 #: scheme name → the integer the compiled step dispatches on
 NORMAL_KIND = {"godunov1": 1, "eno2": 2, "weno5": 5}
@@ -61,29 +71,38 @@ def _advection_substep(buffers, inp, keep, spans, h, uf, vf, idx, idy, stage_a, 
 
 
 @_jit
-def advance(buffers, cur, spans, edges, uf, vf, stack_u, stack_v, slots, weights, arrival,
-            goals, goal_phi, goal_time, geom, t, dt, speed, kind, stage_a, stage_b):
-    """Advance ``buffers[cur]`` from ``t`` to ``t + dt``; returns ``(new cur, min |φ| on edges)``.
+def first_half_step(buffers, cur, spans, dt, speed, dx, dy, kind, stage_a, stage_b):
+    """``Q_0 = N(Δt_0/2) P_0``: the first half step of normal motion; returns the buffer."""
+    return _normal_substep(kind, buffers, cur, cur, spans, 0.5 * dt, speed, 1.0 / dx, 1.0 / dy,
+                           stage_a, stage_b)
 
-    ``geom = (x0, y0, dx, dy, nx, ny)``; ``goal_phi`` and ``goal_time`` (NaN until reached) are
-    updated in place, ``arrival`` too.
+
+@_jit
+def advance(buffers, cur, level, spans, edges, uf, vf, stack_u, stack_v, slots, weights, arrival,
+            goals, goal_phi, goal_time, geom, t, dt, dt_next, speed, kind, stage_a, stage_b):
+    """Advance ``Q = buffers[cur]`` by a step ``dt`` (the next one being ``dt_next``) and the
+    level set at the time levels, ``level``, from ``t`` to ``t + dt``.
+
+    Returns ``(new cur, min |φ| on the band's edge)``. ``geom = (x0, y0, dx, dy, nx, ny)``;
+    ``goal_phi`` and ``goal_time`` (NaN until reached) are updated in place, ``arrival`` too.
     """
     x0, y0, dx, dy = geom[0], geom[1], geom[2], geom[3]
     nx, ny = int(geom[4]), int(geom[5])
     idx = 1.0 / dx
     idy = 1.0 / dy
     K.interpolate_faces(stack_u, stack_v, slots, weights, uf, vf, spans)
-    p = _normal_substep(kind, buffers, cur, cur, spans, 0.5 * dt, speed, idx, idy, stage_a, stage_b)
-    p = _advection_substep(buffers, p, cur, spans, dt, uf, vf, idx, idy, stage_a, stage_b)
-    p = _normal_substep(kind, buffers, p, cur, spans, 0.5 * dt, speed, idx, idy, stage_a, stage_b)
-    K.record_arrival(buffers[cur], buffers[p], arrival, spans, t, dt)
+    r = _advection_substep(buffers, cur, cur, spans, dt, uf, vf, idx, idy, stage_a, stage_b)
+    q = _normal_substep(kind, buffers, r, r, spans, 0.5 * (dt + dt_next), speed, idx, idy,
+                        stage_a, stage_b)
+    theta = dt / (dt + dt_next) if dt + dt_next > 0.0 else 1.0
+    K.record_arrival(level, buffers[r], buffers[q], theta, arrival, spans, t, dt)
     for k in range(goals.shape[0]):
         if not np.isnan(goal_time[k]):
             continue
-        new = K.bilinear_padded(buffers[p], goals[k, 0], goals[k, 1], x0, y0, dx, dy, nx, ny)
+        new = K.bilinear_padded(level, goals[k, 0], goals[k, 1], x0, y0, dx, dy, nx, ny)
         old = goal_phi[k]
         if new <= 0.0:
             goal_time[k] = t + dt * (old / (old - new) if old > 0.0 else 0.0)
         goal_phi[k] = new
-    emin = K.min_abs_at(buffers[p], edges) if edges.shape[0] > 0 else np.inf
-    return p, emin
+    emin = K.min_abs_at(buffers[q], edges) if edges.shape[0] > 0 else np.inf
+    return q, emin

@@ -76,10 +76,10 @@ def exact_field(X, Y, t_end):
 
 T_GOAL = exact_goal_time()  # 0.987301...; still water would give |g − s| / F = 1.780449
 
-# Measured (characteristic start, CFL 0.8, default preset, N = 101), over reached cells more than 5
-# cells from the start: goal time error 2.78e-4; front position error at the recorded times
-# 1.17e-3 (0.06 cell); time error where well-conditioned 3.12e-3. Tolerances 1.5× these.
-MEASURED = {"goal": 2.78e-4, "position": 1.17e-3, "field": 3.12e-3}
+# Measured (merged normal steps, CFL 0.8, default preset, N = 101), over reached cells more than 5
+# cells from the start: goal time error 2.82e-4; front position error at the recorded times
+# 1.18e-3 (0.06 cell); time error where well-conditioned 3.15e-3. Tolerances 1.5× these.
+MEASURED = {"goal": 2.82e-4, "position": 1.18e-3, "field": 3.15e-3}
 
 
 @pytest.fixture(scope="module")
@@ -117,7 +117,7 @@ def test_front_position_at_recorded_times(solved):
 def test_arrival_field_where_well_conditioned(solved):
     """Arrival times where the exact front sweeps over the cell at least at F/2 (|∂f/∂t| at the
     exact time ≥ F/2 = 0.25, so a position error δ makes a time error of at most about 4δ:
-    4 × 1.17e-3 ≈ 4.7e-3 bounds the measured 3.1e-3)."""
+    4 × 1.18e-3 ≈ 4.7e-3 bounds the measured 3.2e-3)."""
     grid, res, X, Y, Te = solved
     far = np.hypot(X - START[0], Y - START[1]) > 5 * grid.dx
     reached = np.isfinite(res.arrival) & far

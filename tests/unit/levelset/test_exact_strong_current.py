@@ -47,13 +47,13 @@ def distance_to_reachable_set(dx, dy, t_max):
     return np.maximum(g(0.5 * (lo + hi)), 0.0)
 
 
-# Measured (start front from characteristics, CFL 0.8, default preset, h = 0.02, t_max = 0.5):
+# Measured (merged normal steps, CFL 0.8, default preset, h = 0.02, t_max = 0.5):
 #   largest distance from a reached cell centre to the exact reachable set: 0.0 (no reached cell
 #   lies outside it); tolerance one tenth of a cell, the smallest position error that means
 #   anything at this resolution (a 2× margin on 0 would be 0).
 #   max |T − T_exact| over cells > 5 cells from the start and > 2 cells inside the cone's edges:
-#   4.03e-3; tolerance 1.5×. (At the edges ∇T is singular, T − t ~ sqrt(distance).)
-MEASURED = {"outside_cells": 0.0, "field": 4.03e-3}
+#   4.10e-3; tolerance 1.5×. (At the edges ∇T is singular, T − t ~ sqrt(distance).)
+MEASURED = {"outside_cells": 0.0, "field": 4.10e-3}
 OUTSIDE_TOL_CELLS = 0.1
 
 

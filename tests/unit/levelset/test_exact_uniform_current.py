@@ -31,7 +31,7 @@ def exact_T(dx, dy, a=A, b=B, speed=F):
 
 T_GOAL = float(exact_T(GOAL[0] - START[0], GOAL[1] - START[1]))  # 0.523211...
 
-# Measured (start front from characteristics, CFL 0.8, N = 101) per preset:
+# Measured (merged normal steps, CFL 0.8, N = 101) per preset:
 #   field: max |T − T_exact| over reached cells more than 5 cells from the start,
 #   goal:  |T_goal − T_exact(goal)|.
 # Tolerances are 1.5× these (measured at the commit that starts the front from characteristics; orders in
@@ -39,9 +39,9 @@ T_GOAL = float(exact_T(GOAL[0] - START[0], GOAL[1] - START[1]))  # 0.523211...
 # within 2 cells of the domain boundary, whose faces carry no current (the interior maximum is
 # 1.7e-3 and 9.7e-4).
 MEASURED = {
-    "fast": {"field": 1.40e-2, "goal": 5.82e-3},
-    "default": {"field": 2.54e-3, "goal": 2.43e-4},
-    "accurate": {"field": 1.82e-3, "goal": 6.59e-5},
+    "fast": {"field": 1.41e-2, "goal": 5.76e-3},
+    "default": {"field": 2.53e-3, "goal": 2.40e-4},
+    "accurate": {"field": 1.78e-3, "goal": 6.30e-5},
 }
 
 

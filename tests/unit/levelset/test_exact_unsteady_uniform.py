@@ -40,9 +40,9 @@ def exact_arrival():
 T_EXACT = exact_arrival()  # 0.997228...; for scale: still water gives 1.010634, the current
 # frozen at t0 gives 0.829947, so a tolerance of 2e-3 tells these apart.
 
-# Measured (characteristic start, CFL 0.8, default preset, N = 101): |T − T_exact| = 3.78e-4 with and
+# Measured (merged normal steps, CFL 0.8, default preset, N = 101): |T − T_exact| = 3.63e-4 with and
 # without a declared time scale; tolerance 1.5× that.
-MEASURED_ERR = 3.78e-4
+MEASURED_ERR = 3.63e-4
 # The two sampling modes differ by the cubic time interpolation of the lattice only:
 # measured |T_lattice − T_every_step| = 8.5e-8; tolerance 2× that (well inside the a-priori bound
 # tol · max|V| · (T − t0) / (F − max|V|) ≈ 4.7e-6 that the sampler's tolerance 1e-5 promises).

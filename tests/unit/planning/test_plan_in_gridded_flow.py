@@ -76,9 +76,9 @@ def test_knots_are_exact_for_a_flow_linear_between_records(both):
 
 def test_arrival_time_in_the_gridded_current(both):
     knots, _ = both
-    # Measured 3.8e-4, as for the analytic current of test_exact_unsteady_uniform (same grid,
+    # Measured 3.6e-4, as for the analytic current of test_exact_unsteady_uniform (same grid,
     # preset and nearly the same flow); tolerance 1.5×.
-    assert abs(knots.arrival_time - exact_arrival()) <= 1.5 * 3.8e-4
+    assert abs(knots.arrival_time - exact_arrival()) <= 1.5 * 3.6e-4
 
 
 def test_land_nan_in_the_file_is_fine_but_nan_in_the_water_is_named():

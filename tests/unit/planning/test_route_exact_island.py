@@ -40,10 +40,10 @@ def tangent_arc_tangent(s, g):
 L_GOAL = tangent_arc_tangent(START, GOAL)  # 1.439151 (straight line 1.402284)
 L_SYM = tangent_arc_tangent(START, GOAL_SYM)  # 1.457541 (straight line 1.4)
 
-# Measured (start front from characteristics, CFL 0.8, default preset, h = 0.01): arrival-time error T − L/F
-# = 4.68e-3 (0.47 cell) for GOAL and 4.79e-3 (0.48 cell) for GOAL_SYM — the staircase coast; tolerance
-# 1.5× (≈ 0.7 cell).
-MEASURED = {"goal": 4.68e-3, "sym": 4.79e-3}
+# Measured (merged normal steps, CFL 0.8, default preset, h = 0.01): arrival-time error T − L/F
+# = 3.82e-3 (0.38 cell) for GOAL and 4.41e-3 (0.44 cell) for GOAL_SYM — the staircase coast; tolerance
+# 1.5× (≈ 0.6–0.7 cell).
+MEASURED = {"goal": 3.82e-3, "sym": 4.41e-3}
 
 
 @pytest.fixture(scope="module")

@@ -53,10 +53,10 @@ def exact_position(t):
     return CENTER + np.stack([c * rel[:, 0] - s * rel[:, 1], s * rel[:, 0] + c * rel[:, 1]], -1)
 
 
-# Measured (start front from characteristics, CFL 0.8, default preset, N = 101, h ≈ 0.0198): max heading error
-# 7.2e-4 rad over the route but its first and last 5 points; max distance from the exact route
-# at the same times 0.023 cell; open-loop miss distance 2.7e-4. Tolerances 1.5× these.
-MEASURED = {"heading": 7.2e-4, "track_cells": 0.023, "miss": 2.71e-4}
+# Measured (merged normal steps, CFL 0.8, default preset, N = 101, h ≈ 0.0198): max heading error
+# 7.8e-4 rad over the route but its first and last 5 points; max distance from the exact route
+# at the same times 0.023 cell; open-loop miss distance 2.75e-4. Tolerances 1.5× these.
+MEASURED = {"heading": 7.8e-4, "track_cells": 0.023, "miss": 2.75e-4}
 
 
 @pytest.fixture(scope="module")

@@ -29,7 +29,7 @@ H_STAR = (GOAL - START - V * T_STAR) / (F * T_STAR)  # unit vector
 THETA_STAR = np.arctan2(H_STAR[1], H_STAR[0])
 GROUND = V + F * H_STAR
 
-# Measured (start front from characteristics, CFL 0.8, N = 101), per preset:
+# Measured (merged normal steps, CFL 0.8, N = 101), per preset:
 #   heading: max |heading − θ*| over the route points but the first and last 5 (rad);
 #   offset:  max distance of the route points from the segment s–g (cells);
 #   track:   max |x_route(t) − x_exact(t)| (cells; includes the arrival-time error: the route
@@ -37,9 +37,9 @@ GROUND = V + F * H_STAR
 #   miss:    open-loop miss distance of the heading schedule (length units).
 # Tolerances 1.5× these (measured at the commit that starts the front from characteristics).
 MEASURED = {
-    "fast": {"heading": 1.10e-2, "offset": 0.097, "track": 0.798, "miss": 7.89e-3},
-    "default": {"heading": 2.03e-3, "offset": 0.005, "track": 0.034, "miss": 3.30e-4},
-    "accurate": {"heading": 1.54e-3, "offset": 0.009, "track": 0.023, "miss": 8.96e-5},
+    "fast": {"heading": 1.18e-2, "offset": 0.104, "track": 0.790, "miss": 7.81e-3},
+    "default": {"heading": 2.02e-3, "offset": 0.005, "track": 0.033, "miss": 3.25e-4},
+    "accurate": {"heading": 1.44e-3, "offset": 0.008, "track": 0.023, "miss": 8.56e-5},
 }
 
 

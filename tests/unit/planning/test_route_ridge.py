@@ -18,9 +18,9 @@ GRID = orc.Grid(x=(0, 2), y=(0, 1), shape=(200, 100)).with_land(
     lambda X, Y: np.hypot(X - C[0], Y - C[1]) < R)
 D = 0.5
 L = 2 * np.sqrt(D**2 - R**2) + R * (np.pi - 2 * np.arccos(R / D))  # 1.081122
-# Measured (default preset, h = 0.01): arrival time − L/F = 1.12e-2 (1.1 cells: the staircase
+# Measured (default preset, h = 0.01): arrival time − L/F = 1.13e-2 (1.1 cells: the staircase
 # coast, a cell-centred disc, is longer to go round than the circle); tolerance 1.5×.
-MEASURED_T_ERR = 1.12e-2
+MEASURED_T_ERR = 1.13e-2
 
 
 @pytest.fixture(scope="module")
