@@ -3,10 +3,13 @@
 The band is the set of water cells within a distance ``width`` of the front. Inside it the
 level-set function is kept close to a signed distance; outside it holds ``±width`` (sign: reached
 or not). When the front nears the band's edge, the band is rebuilt around the front's current
-position: the zero level is cut into segments by marching squares on the cell centres (the
-crossings are interpolated linearly, so the front moves by O(h²κ) at most), every cell within
-``width`` of a segment gets its exact distance to the front, and the spans are recomputed.
-The cost is proportional to the length of the front times ``width²``, never to the grid.
+position: the zero level is cut into segments by marching squares on the cell centres (each
+crossing placed by a quadratic along its grid line), the cells at the corners of crossed blocks
+keep their values (the front does not move), every other cell within ``width`` of the front
+gets its distance to the arc through each segment (the chord's distance corrected by the local
+curvature), and the spans are recomputed. Without the two corrections a rebuild would delay a
+convex front by O(h²), an O(h) error over the O(1/h) rebuilds of a solve. The cost is
+proportional to the length of the front times ``width``, never to the grid.
 """
 
 from __future__ import annotations
@@ -53,7 +56,6 @@ def spans_from_mask(mask):
 @_jit
 def edge_cells(spans, inband, water):
     """Band cells with a water 4-neighbour outside the band (the front must not come near)."""
-    out = np.empty((0, 2), dtype=np.int64)
     n = 0
     for k in range(spans.shape[0]):
         n += spans[k, 2] - spans[k, 1]
@@ -68,8 +70,7 @@ def edge_cells(spans, inband, water):
                 buf[m, 0] = J
                 buf[m, 1] = I
                 m += 1
-    out = buf[:m].copy()
-    return out
+    return buf[:m].copy()
 
 
 @_jit

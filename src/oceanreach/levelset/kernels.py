@@ -262,14 +262,6 @@ def record_arrival(prev, mid, ahead, theta, arrival, spans, t, dt):
 
 
 @_jit
-def copy_band(src, dst, spans):
-    for k in range(spans.shape[0]):
-        J = spans[k, 0]
-        for I in range(spans[k, 1], spans[k, 2]):
-            dst[J, I] = src[J, I]
-
-
-@_jit
 def min_abs_at(phi, cells):
     """``min |φ|`` over a list of padded cells ``cells[k] = (J, I)``."""
     m = np.inf
