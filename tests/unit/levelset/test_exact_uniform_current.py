@@ -100,3 +100,18 @@ def test_start_disc_is_exact_small_time_set(solved):
     # inside, times come from a cubic in time through the ray fronts (24 steps over τ) and the
     # curvature-corrected distance to the front polygon: measured 6.7e-8 of τ = 0.05
     np.testing.assert_allclose(res.arrival[inside], Te[inside], rtol=0, atol=1e-7)
+
+
+# Measured: largest distance of a front point from the exact circle at t = 0.2 and 0.4 (fast
+# 7.1e-3, default 1.59e-3, accurate 9.4e-4, in length units, h = 0.0099); tolerance 1.5×.
+MEASURED_FRONT = {"fast": 7.1e-3, "default": 1.59e-3, "accurate": 9.4e-4}
+
+
+def test_fronts_are_the_drifted_circles(solved):
+    """The front at t is the circle of radius F t about s + V t (contours of the arrival field)."""
+    preset, _grid, res, *_ = solved
+    for t, lines in zip((0.2, 0.4), res.fronts([0.2, 0.4]), strict=True):
+        pts = np.concatenate(lines)
+        assert pts.shape[0] > 50
+        r = np.hypot(pts[:, 0] - START[0] - A * t, pts[:, 1] - START[1] - B * t)
+        assert np.abs(r - F * t).max() <= 1.5 * MEASURED_FRONT[preset]
