@@ -19,7 +19,7 @@ from oceanreach.levelset import kernels as K
 from oceanreach.levelset.result import ReachResult
 from oceanreach.levelset.sampling import FlowSampler
 from oceanreach.levelset.settings import Settings
-from oceanreach.levelset.start import _signed_distance_points, initial_phi, start_front
+from oceanreach.levelset.start import initial_phi, signed_distance, start_front
 from oceanreach.levelset.step import NORMAL_KIND, advance, first_half_step
 
 __all__ = ["reach"]
@@ -128,7 +128,7 @@ def reach(
     goal_time = [np.nan] * len(goals)
     goal_phi = []
     for k, (gx, gy) in enumerate(goals):
-        if _signed_distance_points(disc.polygon, np.array([[gx, gy]]))[0] <= 0.0:
+        if signed_distance(disc.polygon, np.array([[gx, gy]]))[0] <= 0.0:
             goal_time[k] = float(disc.arrival(np.array([gx]), np.array([gy]))[0])
         goal_phi.append(K.bilinear_padded(buffers[0], gx, gy, grid.x[0], grid.y[0], dx, dy, nx, ny))
     goal_blocks = [_goal_block(grid, gpt) for gpt in goals]

@@ -24,7 +24,7 @@ from oceanreach.flows.base import Flow
 from oceanreach.grid import Grid
 from oceanreach.levelset.kernels import FASTMATH
 
-__all__ = ["StartFront", "start_front"]
+__all__ = ["StartFront", "initial_phi", "signed_distance", "start_front"]
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
@@ -65,7 +65,7 @@ class StartFront:
         D = np.empty((n + 1, pts.shape[0]))
         D[0] = np.hypot(*(pts - np.asarray(self.start)).T)  # the point front at t0
         for j in range(1, n + 1):
-            D[j] = _signed_distance_points(self.xs[j], pts)
+            D[j] = signed_distance(self.xs[j], pts)
         j = np.argmax(D <= 0.0, axis=0)  # first front that holds the point
         j = np.where((D <= 0.0).any(axis=0), np.maximum(j, 1), n)
         lo = np.clip(j - 2, 0, n - 3)
@@ -206,7 +206,7 @@ def _touches_land(grid: Grid, xs: np.ndarray, margin: float) -> bool:
         return False
     lx, ly = X[box & grid.land], Y[box & grid.land]
     d = np.min(np.hypot(pts[:, None, 0] - lx[None], pts[:, None, 1] - ly[None]), axis=0)
-    return bool((d < margin).any() or (_signed_distance_points(xs[-1], np.stack([lx, ly], 1)) < 0).any())
+    return bool((d < margin).any() or (signed_distance(xs[-1], np.stack([lx, ly], 1)) < 0).any())
 
 
 @nb.njit(cache=True, fastmath=FASTMATH)
@@ -218,7 +218,7 @@ def _menger(ax, ay, bx, by, cx, cy):
 
 
 @nb.njit(cache=True, fastmath=FASTMATH)
-def _signed_distance_points(poly, pts):
+def signed_distance(poly, pts):
     """Signed distance of points to the smooth closed curve through the vertices of a
     counter-clockwise polygon (negative inside; even–odd rule).
 
@@ -282,6 +282,6 @@ def initial_phi(front: StartFront, grid: Grid, width: float) -> np.ndarray:
     i0, i1 = np.searchsorted(grid.xc, [lo[0], hi[0]])
     j0, j1 = np.searchsorted(grid.yc, [lo[1], hi[1]])
     X, Y = np.meshgrid(grid.xc[i0:i1], grid.yc[j0:j1])
-    d = _signed_distance_points(poly, np.stack([X.ravel(), Y.ravel()], 1)).reshape(X.shape)
+    d = signed_distance(poly, np.stack([X.ravel(), Y.ravel()], 1)).reshape(X.shape)
     phi[j0:j1, i0:i1] = np.clip(d, -width, width)
     return phi
