@@ -4,15 +4,14 @@ Import it explicitly (``from oceanreach import viz``); the core package never im
 planning works without a plotting backend.
 """
 
+from oceanreach.viz.plan import plot_plan, save_figure
 from oceanreach.viz.plots import (
     ROUTE_COLORS,
     plot_arrival_time,
     plot_flow,
     plot_fronts,
     plot_land,
-    plot_plan,
     plot_route,
-    save_figure,
 )
 
 __all__ = [
