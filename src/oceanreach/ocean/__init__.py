@@ -1,0 +1,22 @@
+"""The embedded finite-volume ocean model: 2-D incompressible Navier–Stokes, Eq. (23).
+
+A uniform C-grid (u on x-faces, v on y-faces, p at cell centres) with an optional land mask;
+TVD (MC) advection, central diffusion, beta-plane Coriolis and wind forcing; a semi-implicit
+incremental projection with matrices factorised once.
+
+>>> import oceanreach.ocean as ocean
+>>> ds = ocean.cavity(re=100.0, n=32).run(20.0, save_every=5.0)
+"""
+
+from oceanreach.ocean.boundaries import Boundaries, Boundary
+from oceanreach.ocean.configs import cavity, channel, double_gyre
+from oceanreach.ocean.model import OceanModel
+from oceanreach.ocean.parameters import Numerics, Physics
+from oceanreach.ocean.projection import divergence
+from oceanreach.ocean.stepper import State, Stepper
+from oceanreach.ocean.timestep import stable_dt
+
+__all__ = [
+    "Boundaries", "Boundary", "Numerics", "OceanModel", "Physics", "State", "Stepper", "cavity",
+    "channel", "divergence", "double_gyre", "stable_dt",
+]
