@@ -166,22 +166,33 @@ def _rays(flow, start, t0, tau, speed, M, n, delta):
 def start_front(flow: Flow, grid: Grid, start, speed: float, t0: float, radius: float,
                 *, n: int = 24) -> StartFront:
     """The start front of size ``radius`` (τ = radius / F), halved until it neither touches
-    land nor leaves the domain nor has folded (a caustic)."""
+    land nor leaves the domain nor has folded (a caustic).
+
+    It is never made smaller than two cells, which the scheme could not resolve: a start that
+    close to a coast or the domain's edge keeps a front that overlaps them. Its water part is
+    then the exact set where the coast is straight at that scale (the walls only clip it), and
+    land cells never take values from it.
+    """
     h = max(grid.dx, grid.dy)
     M = int(max(256, np.ceil(2 * np.pi * radius / (0.25 * min(grid.dx, grid.dy)))))
     delta = 1e-3 * min(grid.dx, grid.dy)
     tau = radius / speed
-    for _ in range(12):
+    smallest = 2.0 * h / speed
+    while True:
         times, xs, ps = _rays(flow, start, t0, tau, speed, M, n, delta)
         poly = xs[-1]
+        if not _star_shaped(poly):
+            if tau <= smallest:
+                raise RuntimeError("the start front folds even at two cells: the current's "
+                                   "gradient is unresolved by the grid near the start")
+            tau = max(0.5 * tau, smallest)
+            continue
         lo = np.array([grid.x[0], grid.y[0]]) + 1.5 * h
         hi = np.array([grid.x[1], grid.y[1]]) - 1.5 * h
-        inside_domain = bool(((poly > lo) & (poly < hi)).all())
-        if inside_domain and _star_shaped(poly) and not _touches_land(grid, xs, h):
+        clear = bool(((poly > lo) & (poly < hi)).all()) and not _touches_land(grid, xs, h)
+        if clear or tau <= smallest:
             break
-        tau *= 0.5
-    else:  # pragma: no cover - a start this close to land was refused by Grid.check_point
-        raise RuntimeError("no start front fits between the start and the nearest land")
+        tau = max(0.5 * tau, smallest)
     return StartFront(start=tuple(map(float, start)), t0=t0, tau=tau, speed=speed, times=times,
                       xs=xs, ps=ps)
 
