@@ -9,14 +9,16 @@ incremental projection with matrices factorised once.
 """
 
 from oceanreach.ocean.boundaries import Boundaries, Boundary
-from oceanreach.ocean.configs import cavity, channel, double_gyre
+from oceanreach.ocean.configs import cavity, channel, double_gyre, strait
 from oceanreach.ocean.model import OceanModel
 from oceanreach.ocean.parameters import Numerics, Physics
 from oceanreach.ocean.projection import divergence
 from oceanreach.ocean.stepper import State, Stepper
+from oceanreach.ocean.strait import StraitModel, StraitSetup, reattachment_lengths
 from oceanreach.ocean.timestep import stable_dt
 
 __all__ = [
-    "Boundaries", "Boundary", "Numerics", "OceanModel", "Physics", "State", "Stepper", "cavity",
-    "channel", "divergence", "double_gyre", "stable_dt",
+    "Boundaries", "Boundary", "Numerics", "OceanModel", "Physics", "State", "Stepper", "StraitModel",
+    "StraitSetup", "cavity", "channel", "divergence", "double_gyre", "reattachment_lengths",
+    "stable_dt", "strait",
 ]

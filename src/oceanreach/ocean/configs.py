@@ -9,8 +9,9 @@ from oceanreach.grid import Grid
 from oceanreach.ocean.boundaries import Boundaries, Boundary
 from oceanreach.ocean.model import OceanModel
 from oceanreach.ocean.parameters import Numerics, Physics
+from oceanreach.ocean.strait import strait
 
-__all__ = ["cavity", "channel", "double_gyre"]
+__all__ = ["cavity", "channel", "double_gyre", "strait"]  # strait: its own module, strait.py
 
 
 def _check_n(name: str, n) -> int:

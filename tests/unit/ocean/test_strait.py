@@ -1,0 +1,106 @@
+"""The strait of Section 5.2 (1:3 sudden expansion) on coarse grids.
+
+The long run on the paper's 660 x 60 grid, with the reattachment lengths, is
+``validation/strait_expansion.py``.
+"""
+
+import numpy as np
+import pytest
+
+from oceanreach.errors import InvalidInput
+from oceanreach.ocean import StraitSetup, reattachment_lengths, strait
+from oceanreach.ocean.strait import flux_through
+
+
+def test_land_mask_is_the_conduit_and_the_expansion():
+    model = strait(n=18)
+    grid = model.grid
+    assert grid.shape == (198, 18)
+    water = grid.water
+    # conduit: rows 6..11 (y in [1/3, 2/3]) wet for x < 1, the 18 first columns
+    assert water[6:12, :18].all() and not water[:6, :18].any() and not water[12:, :18].any()
+    assert np.count_nonzero(water[:, 0]) * grid.dy == pytest.approx(1 / 3)
+    # expansion at x = 1: full width from column 18 (x in [1, 1 + 1/18]) on
+    assert water[:, 18:].all()
+    assert grid.xf[18] == pytest.approx(1.0)
+
+
+def test_initial_perturbation_breaks_the_mirror_symmetry():
+    calm = strait(n=18, perturbation=0.0).state
+    # the potential flow of the inflow is mirror-symmetric about y = 1/2 to round-off
+    assert np.abs(calm.u - calm.u[::-1]).max() < 1e-12
+    assert np.abs(calm.v + calm.v[::-1]).max() < 1e-12
+    bumped = strait(n=18).state
+    assert np.abs(bumped.u - bumped.u[::-1]).max() > 1e-3
+    assert np.abs(bumped.v + bumped.v[::-1]).max() > 1e-2  # amplitude 0.05 before projection
+
+
+def test_run_conserves_mass_and_stays_divergence_free():
+    model = strait(n=18)
+    ds = model.run(2.0, save_every=1.0)
+    assert ds.u.dims == ("time", "y", "x") and ds.v.dims == ("time", "y", "x")
+    assert ds.u.shape == (3, 18, 198)
+    np.testing.assert_allclose(ds.time, [0.0, 1.0, 2.0], atol=1e-9)
+    assert ds.attrs["strait_re"] == 250.0 and ds.attrs["physics_re"] == pytest.approx(750.0)
+    assert np.isnan(ds.u.isel(time=-1).values[0, 0])  # land
+    assert np.isfinite(ds.u.isel(time=-1).values[:, 18:]).all()
+    # round-off: |div| ~ 1e-16 U / dx, U ~ 1.5, dx = 1/18; measured 3e-15, 4e-15. The initial
+    # projection starts from rest behind the inflow face (div = U / dx = 18 there, a Poisson
+    # right-hand side div / dt = 9e3), so its round-off is larger: measured 2.5e-12
+    assert float(ds.div_max[0]) < 1e-10
+    assert float(ds.div_max[1:].max()) < 1e-13
+    inflow = flux_through(model, 0)
+    assert inflow == pytest.approx(1 / 3, abs=1e-14)
+    # every column carries the inflow, the outflow included (discretely divergence-free)
+    fluxes = model.state.u.sum(axis=0) * model.grid.dy
+    assert np.abs(fluxes - inflow).max() < 1e-12  # measured 1e-15
+    assert flux_through(model, -1) == pytest.approx(inflow, abs=1e-12)
+    zones = reattachment_lengths(model)
+    assert zones["south"] and zones["north"]  # corner eddies behind both steps
+
+
+def test_inflow_develops_towards_the_parabola_in_a_long_conduit():
+    # entrance length ~ 0.05 Re_h h = 0.33 at Re_h = 20: developed well before x = 2.
+    # Re_h = 250 with the paper's 1-long conduit is far from developed: the peak at the
+    # expansion is 1.27 on 24 cells per unit length (validation run: see its table).
+    model = strait(n=24, re=20.0, length=3.0, conduit_length=2.0, perturbation=0.0)
+    model.run(4.0)
+    before = model.state.u.copy()
+    model.run(5.0)
+    assert np.abs(model.state.u - before).max() < 1e-4  # steady: measured ~1e-6
+    grid = model.grid
+    rows = slice(8, 16)  # the 8 conduit rows
+    eta = (grid.yc[rows] - 1 / 3) * 3
+    exact = 6 * eta * (1 - eta)  # mean 1, max 1.5
+    profile = model.state.u[rows, 36]  # x = 1.5
+    # discretisation error about 1.5 (cell / width)^2 = 0.023 for 8 cells (Poiseuille test)
+    assert np.abs(profile - exact).max() < 0.03, profile
+    assert profile.max() == pytest.approx(1.5 * (1 - (1 / 8) ** 2), abs=0.03)
+
+
+@pytest.mark.parametrize(
+    ("overrides", "words"),
+    [
+        ({"nn": 60}, "unknown parameter 'nn'"),
+        ({"n": 20}, "conduit_width"),
+        ({"n": 3}, "strait n = 3"),
+        ({"n": True}, "strait n = True"),
+        ({"n": 60.0}, "strait n = 60.0"),
+        ({"re": 0.0}, "strait re = 0.0"),
+        ({"re": "high"}, "strait re = 'high'"),
+        ({"dt": -1e-3}, "strait dt = -0.001"),
+        ({"perturbation": np.nan}, "strait perturbation = nan"),
+        ({"t_end": 0.0}, "strait t_end = 0.0"),
+        ({"conduit_width": 1.5}, "conduit_width = 1.5"),
+        ({"conduit_length": 12.0}, "conduit_length = 12.0"),
+    ],
+)
+def test_bad_overrides_name_the_key(overrides, words):
+    with pytest.raises(InvalidInput, match=words.replace("(", r"\(").replace(".", r"\.")):
+        strait(**overrides)
+
+
+def test_default_setup_is_the_papers():
+    setup = StraitSetup()
+    assert setup.shape == (660, 60) and setup.conduit_rows == (20, 40)
+    assert setup.re == 250.0 and setup.dt == 2e-3
