@@ -54,7 +54,8 @@ class Flow(ABC):
         from oceanreach.errors import FlowError
 
         lo, hi = self.time_span()
-        if t0 < lo or t1 > hi:
+        slack = 1e-9 * (hi - lo) if np.isfinite(hi - lo) else 0.0  # round-off of summed steps
+        if t0 < lo - slack or t1 > hi + slack:
             raise FlowError(
                 f"time {t0:g}..{t1:g} is outside the flow's time span [{lo:g}, {hi:g}]; "
                 "choose t0 and t_max inside it"

@@ -199,6 +199,13 @@ class GriddedFlow(Flow):
             return [(0, 1.0)]
         t = float(t)
         lo, hi = self.time_span()
+        # times computed as sums of steps miss the records by round-off: within 1e-9 of the
+        # span, a time is the end record itself
+        slack = 1e-9 * (hi - lo)
+        if lo - slack <= t < lo:
+            t = lo
+        elif hi < t <= hi + slack:
+            t = hi
         if not lo <= t <= hi:
             raise FlowError(
                 f"t = {t:g} is outside the flow's time span [{lo:g}, {hi:g}]{self._unit()}; "

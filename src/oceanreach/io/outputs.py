@@ -2,44 +2,17 @@
 
 from __future__ import annotations
 
-import contextlib
 import csv
 import io
 import json
-import os
-import secrets
 from collections.abc import Sequence
-from pathlib import Path
 
 import numpy as np
 
+from oceanreach.files import atomic_write
 from oceanreach.planning.route import Route
 
 __all__ = ["atomic_write", "write_routes_csv", "write_summary"]
-
-
-@contextlib.contextmanager
-def atomic_write(path: str | os.PathLike, mode: str = "w"):
-    """Open a temporary file beside ``path``; on success it replaces ``path`` in one step.
-
-    A crash while writing leaves no half-written file at ``path`` (an older file there stays
-    intact) and no temporary file. The parent folder is created when missing; the file gets
-    the ordinary permissions (the umask's).
-    """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.parent / f".{path.name}.{os.getpid()}.{secrets.token_hex(4)}.tmp"
-    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
-    try:
-        with os.fdopen(fd, mode, **({} if "b" in mode else {"newline": ""})) as fh:
-            yield fh
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        raise
 
 
 def _jsonable(value):

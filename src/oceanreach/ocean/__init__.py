@@ -9,8 +9,10 @@ incremental projection with matrices factorised once.
 """
 
 from oceanreach.ocean.boundaries import Boundaries, Boundary
+from oceanreach.ocean.cache import cached_run
 from oceanreach.ocean.configs import cavity, channel, double_gyre, strait
 from oceanreach.ocean.model import OceanModel
+from oceanreach.ocean.output import read_netcdf, to_flow, write_netcdf
 from oceanreach.ocean.parameters import Numerics, Physics
 from oceanreach.ocean.projection import divergence
 from oceanreach.ocean.stepper import State, Stepper
@@ -19,6 +21,6 @@ from oceanreach.ocean.timestep import stable_dt
 
 __all__ = [
     "Boundaries", "Boundary", "Numerics", "OceanModel", "Physics", "State", "Stepper", "StraitModel",
-    "StraitSetup", "cavity", "channel", "divergence", "double_gyre", "reattachment_lengths",
-    "stable_dt", "strait",
+    "StraitSetup", "cached_run", "cavity", "channel", "divergence", "double_gyre", "read_netcdf",
+    "reattachment_lengths", "stable_dt", "strait", "to_flow", "write_netcdf",
 ]

@@ -68,7 +68,9 @@ def double_gyre(n: int = 64, *, re: float = 150.0, beta: float = 1e3, wind_ampli
     ``f = beta y`` (f0 = 0), ``tau = (-cos(2 pi y) / (2 pi), 0)`` with strength
     ``wind_amplitude``, free-slip south and north walls, no-slip west and east walls; the paper
     uses ``n = 64`` and ``dt = 1e-4`` (the default here). Not yet validated against the paper's
-    Fig. 5 (only smoke-tested).
+    Fig. 5 (only smoke-tested). Measured (validation/double_gyre_release.py): the flow spins up
+    without settling (max |V| 24 at t = 0.1, 103 at t = 1, 221 at t = 3) and ``dt = 1e-4``
+    becomes unstable between t = 1.1 and 1.2 (Courant number ≈ 0.7).
     """
     n = _check_n("double_gyre", n)
     return OceanModel(

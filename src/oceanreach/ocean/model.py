@@ -110,7 +110,11 @@ class OceanModel:
         """Model parameters for ``Dataset.attrs`` (netCDF-safe scalars and strings)."""
         phys = {k: v for k, v in asdict(self.physics).items() if k != "wind_stress"}
         out = {f"physics_{k}": float(v) for k, v in phys.items()}
-        out["physics_wind_stress"] = repr(self.physics.wind_stress)
+        # a name, not repr(): the repr of a function holds its memory address, which would
+        # change the attrs (and the cache keys built from them) from one run to the next
+        ws = self.physics.wind_stress
+        out["physics_wind_stress"] = "none" if ws is None else (
+            f"{getattr(ws, '__module__', '')}.{getattr(ws, '__qualname__', type(ws).__name__)}")
         for side in SIDES:
             b = getattr(self.boundaries, side)
             out[f"boundary_{side}"] = b.kind
@@ -166,6 +170,6 @@ class OceanModel:
             "x": ("x", grid.xc, {"long_name": "x of cell centres", "units": "1"}),
             "y": ("y", grid.yc, {"long_name": "y of cell centres", "units": "1"}),
             "time": ("time", np.array([s.t for s in snapshots]),
-                     {"long_name": "time", "units": "1 (nondimensional)"}),
+                     {"long_name": "time (nondimensional)", "units": "1"}),
         }
         return xr.Dataset(data, coords=coords, attrs=self.attrs())

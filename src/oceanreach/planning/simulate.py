@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from oceanreach.errors import FlowError
 from oceanreach.flows.base import Flow
 from oceanreach.planning.route import Route
 
@@ -30,6 +31,15 @@ def simulate(route: Route, flow: Flow, *, rtol: float = 1e-9) -> tuple[np.ndarra
 
 
 def miss_distance(route: Route, flow: Flow) -> float:
-    """Distance from the goal at the arrival time of the open-loop re-simulated vehicle."""
-    _, xy = simulate(route, flow)
+    """Distance from the goal at the arrival time of the open-loop re-simulated vehicle.
+
+    ``inf`` when the current carries the open-loop vehicle out of the flow's domain first (in
+    strong strain small heading errors grow fast: the planned route itself stays valid).
+    """
+    try:
+        t, xy = simulate(route, flow)
+    except FlowError:
+        return float("inf")
+    if t.size < route.t.size:  # the integrator gave up before the arrival time
+        return float("inf")
     return float(np.hypot(*(xy[-1] - np.asarray(route.goal))))

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.lines import Line2D
 
-from oceanreach.io.outputs import atomic_write
+from oceanreach.files import atomic_write
 from oceanreach.viz.plots import (
     _ROUTE_GID,
     ROUTE_COLORS,

@@ -5,7 +5,7 @@ import stat
 
 import pytest
 
-from oceanreach.io.outputs import atomic_write
+from oceanreach.files import atomic_write
 
 
 def test_success_replaces_the_file_with_umask_permissions(tmp_path):
