@@ -55,10 +55,13 @@ def main() -> None:
     parser.add_argument("--n", type=int, default=60)
     parser.add_argument("--re", type=float, default=250.0)
     parser.add_argument("--dt", type=float, default=2e-3)
+    parser.add_argument("--perturbation", type=float, default=None,
+                        help="amplitude of the symmetry breaker (default: the configuration's)")
     args = parser.parse_args()
 
     t_build = time.perf_counter()
-    model = strait(n=args.n, re=args.re, dt=args.dt, t_end=args.t_end)
+    extra = {} if args.perturbation is None else {"perturbation": args.perturbation}
+    model = strait(n=args.n, re=args.re, dt=args.dt, t_end=args.t_end, **extra)
     t_build = time.perf_counter() - t_build
     grid, setup = model.grid, model.setup
     nx, ny = grid.shape
