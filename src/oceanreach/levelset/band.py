@@ -86,20 +86,6 @@ def _sub(v, alt1, alt2, alt3):
 
 
 @_jit
-def _seg_dist(px, py, ax, ay, bx, by):
-    ex = bx - ax
-    ey = by - ay
-    ll = ex * ex + ey * ey
-    t = 0.0
-    if ll > 0.0:
-        t = ((px - ax) * ex + (py - ay) * ey) / ll
-        t = min(max(t, 0.0), 1.0)
-    qx = ax + t * ex - px
-    qy = ay + t * ey - py
-    return np.sqrt(qx * qx + qy * qy)
-
-
-@_jit
 def _put(seg, m, px, py, p, q):
     seg[m, 0] = px[p]
     seg[m, 1] = py[p]
