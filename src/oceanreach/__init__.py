@@ -6,8 +6,14 @@
 >>> route = orc.plan(flow, grid, start=(0.3, 0.3), goal=(1.7, 0.7), speed=0.2)
 """
 
-from oceanreach import flows
-from oceanreach.errors import FlowError, InvalidInput, PlanningError, UnreachableGoal
+from oceanreach import flows, obstacles
+from oceanreach.errors import (
+    FlowError,
+    InvalidInput,
+    ObstacleViolation,
+    PlanningError,
+    UnreachableGoal,
+)
 from oceanreach.grid import Grid
 from oceanreach.levelset import ReachResult, Settings, reach
 from oceanreach.planning import Route, plan, plan_many, simulate
@@ -15,6 +21,7 @@ from oceanreach.planning import Route, plan, plan_many, simulate
 __version__ = "0.1.0"
 
 __all__ = [
-    "FlowError", "Grid", "InvalidInput", "PlanningError", "ReachResult", "Route", "Settings",
-    "UnreachableGoal", "__version__", "flows", "plan", "plan_many", "reach", "simulate",
+    "FlowError", "Grid", "InvalidInput", "ObstacleViolation", "PlanningError", "ReachResult", "Route",
+    "Settings", "UnreachableGoal", "__version__", "flows", "obstacles", "plan", "plan_many", "reach",
+    "simulate",
 ]

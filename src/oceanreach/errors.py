@@ -6,7 +6,7 @@ field, the offending value and what would be valid.
 
 from __future__ import annotations
 
-__all__ = ["FlowError", "InvalidInput", "PlanningError", "UnreachableGoal"]
+__all__ = ["FlowError", "InvalidInput", "ObstacleViolation", "PlanningError", "UnreachableGoal"]
 
 
 class PlanningError(Exception):
@@ -38,3 +38,12 @@ class UnreachableGoal(PlanningError):
     def __init__(self, message: str, *, result=None) -> None:
         super().__init__(message)
         self.result = result
+
+
+class ObstacleViolation(PlanningError):
+    """A computed route enters an obstacle: a failure of the solve (too coarse a grid for the
+    obstacle), never returned as a result. ``route`` holds the offending route."""
+
+    def __init__(self, message: str, *, route=None) -> None:
+        super().__init__(message)
+        self.route = route

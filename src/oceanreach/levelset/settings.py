@@ -44,6 +44,11 @@ class Settings:
         stays the same size as the grid is refined.
     flow_tolerance : float
         Relative accuracy of the time interpolation of smooth unsteady flows.
+    obstacle_margin : float
+        Cells whose centre is closer than this many cells to an obstacle are inside it for the
+        front (Eq. 9–11). The discrete front stops at those centres, so one cell keeps the front
+        and its routes outside the exact region; 0 takes the region as it is (routes may then
+        cut up to a cell into it).
     """
 
     normal: NormalScheme = ENO2
@@ -54,6 +59,7 @@ class Settings:
     start_radius: float = 3.0
     start_fraction: float = 0.05
     flow_tolerance: float = 1e-5
+    obstacle_margin: float = 1.0
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "normal", resolve("normal", self.normal))
@@ -71,6 +77,9 @@ class Settings:
             raise InvalidInput(f"Settings.start_radius = {self.start_radius!r}: must be >= 1 cell")
         if not 0.0 <= float(self.start_fraction) < 0.5:
             raise InvalidInput(f"Settings.start_fraction = {self.start_fraction!r}: must be in [0, 0.5)")
+        if not 0.0 <= float(self.obstacle_margin) <= 4.0:
+            raise InvalidInput(f"Settings.obstacle_margin = {self.obstacle_margin!r}: must be in "
+                               "[0, 4] cells")
         if not 0.0 < float(self.flow_tolerance) < 1.0:
             raise InvalidInput(f"Settings.flow_tolerance = {self.flow_tolerance!r}: must be in (0, 1)")
 

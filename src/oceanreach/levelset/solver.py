@@ -16,6 +16,8 @@ from oceanreach.flows.base import Flow
 from oceanreach.grid import Grid
 from oceanreach.levelset import band as _band
 from oceanreach.levelset import kernels as K
+from oceanreach.levelset.history import History
+from oceanreach.levelset.obstacles import ObstacleCells, carve
 from oceanreach.levelset.result import ReachResult
 from oceanreach.levelset.sampling import FlowSampler
 from oceanreach.levelset.settings import Settings
@@ -53,6 +55,7 @@ def reach(
     goals: Sequence[tuple[float, float]] = (),
     t_max: float | None = None,
     settings: Settings | None = None,
+    obstacles: Sequence = (),
     progress: Callable[[float, int], None] | None = None,
 ) -> ReachResult:
     """Evolve the reachability front from ``start`` released at ``t0``.
@@ -72,6 +75,9 @@ def reach(
         :class:`UnreachableGoal`. Without goals the front is evolved to ``t_max``.
     settings : Settings
         Schemes and numerical parameters; default ``Settings()``.
+    obstacles : sequence of Obstacle
+        Forbidden regions, possibly moving (:mod:`oceanreach.obstacles`): inside them the front
+        has no normal speed and moves with the obstacle (Eq. 9–11), so it never enters them.
     progress : callable(t, steps), optional
         Called after each step.
     """
@@ -91,6 +97,9 @@ def reach(
     if t_max is None:
         t_max = t0 + 20.0 * diag / F
         span_end = flow.time_span()[1]
+        for ob in obstacles or ():
+            if hasattr(ob, "time_span"):
+                span_end = min(span_end, ob.time_span()[1])
         if np.isfinite(span_end):
             t_max = min(t_max, span_end)
     try:
@@ -100,6 +109,7 @@ def reach(
     if not t_max > t0:
         raise InvalidInput(f"t_max = {t_max!r}: must be later than t0 = {t0!r}")
     flow.check_span(t0, t_max)
+    obstacles = _check_obstacles(obstacles, start, goals, t0, t_max)
 
     wall0 = _time.perf_counter()
     g = K.GHOST
@@ -109,7 +119,9 @@ def reach(
     width = settings.band_width * max(dx, dy)
 
     # ---- initial condition: signed distance to the exact small-time front, clamped to the band
-    disc = start_front(flow, grid, start, F, t0, _start_radius(grid, settings))
+    margin = settings.obstacle_margin * max(dx, dy)
+    disc = start_front(flow, grid, start, F, t0, _start_radius(grid, settings),
+                       obstacles=obstacles, clearance=margin + max(dx, dy))
     water = np.zeros((ny + 2 * g, nx + 2 * g), dtype=bool)
     water[g:-g, g:-g] = grid.water
     phi0 = initial_phi(disc, grid, width)
@@ -121,6 +133,7 @@ def reach(
     dist = np.full(water.shape, np.inf)
 
     arrival = np.full((ny, nx), np.nan)
+    rearrival = np.full((ny, nx), np.nan)  # reached again after an obstacle swept over
     inside = (phi0 <= 0.0) & grid.water
     X, Y = np.meshgrid(grid.xc, grid.yc)
     arrival[inside] = disc.arrival(X[inside], Y[inside])
@@ -144,17 +157,27 @@ def reach(
     goal_phi = np.array(goal_phi, dtype=float)
     goal_time = np.array(goal_time, dtype=float)
     trigger = (max(settings.normal.stencil, settings.advection.stencil) + 1.5) * max(dx, dy)
+    packed = ObstacleCells(obstacles, grid, margin)
+    swept_mask = np.zeros(water.shape, dtype=bool)
 
     def time_step(t):
         # the CFL step with F + |V| (Eq. A.2's advection) and √2 F (a full step of normal
         # motion across a diagonal), never past t_max
         vmax = sampler.speed_bound(t, t + h / F)
+        if packed:
+            vmax = max(vmax, packed.max_speed(t, t + h / F))
         return min(settings.cfl * h / max(F + vmax, np.sqrt(2.0) * F), t_max - t)
 
     t = t0 + disc.tau
     level = buffers[0].copy()  # the level set at the time levels, for the records
+    # among moving obstacles the routes need φ(x, t) itself (see levelset.history)
+    history = History((ny, nx)) if any(not getattr(o, "steady", False) for o in obstacles) else None
+    if history is not None:
+        history.record(t, level)
     dt = time_step(t)
-    cur = first_half_step(buffers, 0, spans, dt, F, dx, dy, kind, stage_a, stage_b)
+    frozen, frozen_info = packed.at(t, inband)
+    cur = first_half_step(buffers, 0, spans, dt, F, dx, dy, kind, stage_a, stage_b, frozen,
+                          frozen_info)
     steps = 0
     rebuilds = 0
     cell_steps = 0
@@ -175,18 +198,33 @@ def reach(
             break
         dt_next = time_step(t + dt)
         slots, weights = sampler.at(t + 0.5 * dt)
+        carried, carried_vel = packed.at(t + 0.5 * dt, inband)
+        frozen, frozen_info = packed.at(t + dt, inband)
         cur, edge_min = advance(buffers, cur, level, spans, edges, uf, vf, sampler.stack_u,
-                                sampler.stack_v, slots, weights, arrival, goal_xy, goal_phi,
-                                goal_time, geom, t, dt, dt_next, F, kind, stage_a, stage_b)
+                                sampler.stack_v, slots, weights, arrival, rearrival, goal_xy, goal_phi,
+                                goal_time, geom, t, dt, dt_next, F, kind, stage_a, stage_b,
+                                carried, carried_vel, frozen, frozen_info)
         cell_steps += band_cells
         t += dt
         dt = dt_next
         steps += 1
+        swept = False
+        if packed:
+            everywhere, floors = packed.at(t, inband, band_only=False)
+            swept = carve(buffers, level, everywhere, floors, inband, water, swept_mask)
+        if history is not None:
+            history.record(t, level)
         if progress is not None:
             progress(t, steps)
-        # rebuild the band before the front comes within a stencil of its edge
-        if edge_min < trigger:
-            spans, inband = _band.reinitialise(buffers, cur, water, spans, dist, dx, dy, width)
+        # rebuild the band before the front comes within a stencil of its edge (or when an
+        # obstacle has cut a new piece of front off the band)
+        if edge_min < trigger or swept:
+            if swept:  # the band and the newly cut cells
+                old = _band.spans_from_mask((inband | swept_mask) & water)
+                swept_mask[:] = False
+            else:
+                old = spans
+            spans, inband = _band.reinitialise(buffers, cur, water, old, dist, dx, dy, width)
             edges = _band.edge_cells(spans, inband, water)
             band_cells = int(np.sum(spans[:, 2] - spans[:, 1]))
             rebuilds += 1
@@ -194,8 +232,9 @@ def reach(
     wall = _time.perf_counter() - wall0
     result = ReachResult(
         grid=grid, flow=flow, start=start, speed=F, t0=t0, t_end=t, arrival=arrival,
+        rearrival=rearrival if np.isfinite(rearrival).any() else None,
         goals=list(goals), goal_times=[float(v) for v in goal_time], disc=disc,
-        settings=settings,
+        settings=settings, obstacles=tuple(obstacles), history=history,
         stats={
             "steps": steps, "rebuilds": rebuilds, "active_cell_steps": cell_steps,
             "flow_samples": sampler.samples, "wall_s": wall, "stop": stop_reason,
@@ -210,6 +249,39 @@ def reach(
         raise UnreachableGoal(f"{pts}: {why}; a later t_max or a faster vehicle may reach it",
                               result=result)
     return result
+
+
+def _check_obstacles(obstacles, start, goals, t0: float, t_max: float) -> list:
+    """The obstacles as a list, after checking that each has the interface the solve uses,
+    is defined over the planning window, does not cover the start at the release time, and,
+    when it never moves, does not cover a goal."""
+    if obstacles is None:
+        return []
+    try:
+        obstacles = list(obstacles)
+    except TypeError:
+        raise InvalidInput(f"obstacles = {obstacles!r}: need a list of Obstacle") from None
+    need = ("kernel", "position", "velocity", "max_speed", "signed_distance", "shape")
+    for k, ob in enumerate(obstacles):
+        missing = [a for a in need if not hasattr(ob, a)]
+        if missing:
+            raise InvalidInput(f"obstacles[{k}] = {ob!r}: not an obstacle (see oceanreach.obstacles."
+                               f"Obstacle); it lacks {', '.join(missing)}")
+        name = getattr(ob, "name", f"obstacles[{k}]")
+        if hasattr(ob, "check_span"):
+            ob.check_span(t0, t_max)
+        d = float(np.asarray(ob.signed_distance(start[0], start[1], t0)))
+        if d <= 0.0:
+            raise InvalidInput(
+                f"start = ({start[0]:g}, {start[1]:g}) lies inside obstacle {name!r} at the "
+                f"release time t0 = {t0:g} (by {-d:.3g}); start outside every obstacle")
+        if getattr(ob, "steady", False):
+            for j, gpt in enumerate(goals):
+                if float(np.asarray(ob.signed_distance(gpt[0], gpt[1], t0))) <= 0.0:
+                    raise InvalidInput(
+                        f"goals[{j}] = ({gpt[0]:g}, {gpt[1]:g}) lies inside the fixed obstacle "
+                        f"{name!r}: it can never be reached; move the goal out of it")
+    return obstacles
 
 
 def _goal_block(grid: Grid, goal) -> tuple[slice, slice]:

@@ -102,7 +102,8 @@ class StartFront:
         a = poly
         b = np.roll(poly, -1, axis=0)
         e = b - a
-        w = np.clip(np.einsum("ij,ij->i", np.asarray(point) - a, e) / np.einsum("ij,ij->i", e, e), 0, 1)
+        ee = np.einsum("ij,ij->i", e, e)  # zero for rays stopped together at a coast
+        w = np.clip(np.einsum("ij,ij->i", np.asarray(point) - a, e) / np.where(ee > 0, ee, 1.0), 0, 1)
         k = int(np.argmin(np.hypot(*(a + w[:, None] * e - np.asarray(point)).T)))
         wk = w[k]
         k1 = (k + 1) % M
@@ -112,30 +113,63 @@ class StartFront:
         return self.times.copy(), xy, np.arctan2(p[:, 1], p[:, 0])
 
 
-def _velocity_and_jacobian(flow: Flow, x: np.ndarray, t: float, delta: float):
-    # the point and its four neighbours at ±delta in one call of the flow
+def _velocity_and_jacobian(flow: Flow, x: np.ndarray, t: float, delta: float, grid: Grid):
+    # the point and its four neighbours at ±delta in one call of the flow; a current missing
+    # on land (NaN in model output) is taken as still water there: rays that reach land are
+    # clipped by it, and only water points must have a current
     M = x.shape[0]
     offs = np.array([[0.0, 0.0], [delta, 0.0], [-delta, 0.0], [0.0, delta], [0.0, -delta]])
     pts = (x[None, :, :] + offs[:, None, :]).reshape(-1, 2)
     u, v = flow.velocity(pts[:, 0], pts[:, 1], t)
     u = np.asarray(u, dtype=float).reshape(5, M)
     v = np.asarray(v, dtype=float).reshape(5, M)
+    if grid.land is not None and not (np.isfinite(u).all() and np.isfinite(v).all()):
+        dry = _on_land(grid, pts).reshape(5, M)
+        u = np.where(dry & ~np.isfinite(u), 0.0, u)
+        v = np.where(dry & ~np.isfinite(v), 0.0, v)
     for name, comp in (("u", u), ("v", v)):
         bad = ~np.isfinite(comp)
         if bad.any():
             q, k = np.argwhere(bad)[0]
             p = x[k] + offs[q]
             raise FlowError.not_finite(name, comp[q, k], p[0], p[1], t)
-    h2 = 2.0 * delta
     jac = np.empty((M, 2, 2))  # jac[:, i, j] = ∂V_j / ∂x_i
-    jac[:, 0, 0] = (u[1] - u[2]) / h2
-    jac[:, 0, 1] = (v[1] - v[2]) / h2
-    jac[:, 1, 0] = (u[3] - u[4]) / h2
-    jac[:, 1, 1] = (v[3] - v[4]) / h2
+    if grid.land is None or not grid.land.any():
+        h2 = 2.0 * delta
+        jac[:, 0, 0] = (u[1] - u[2]) / h2
+        jac[:, 0, 1] = (v[1] - v[2]) / h2
+        jac[:, 1, 0] = (u[3] - u[4]) / h2
+        jac[:, 1, 1] = (v[3] - v[4]) / h2
+        return np.stack([u[0], v[0]], 1), jac
+    # next to land, one-sided differences on the water side (the coast is no gradient)
+    wet = ~_on_land(grid, pts).reshape(5, M)
+    for axis, (ip, im) in enumerate(((1, 2), (3, 4))):
+        both = wet[ip] & wet[im]
+        wp = np.where(both | ~wet[im], ip, 0)
+        wm = np.where(both | ~wet[ip], im, 0)
+        wp = np.where(wet[ip], wp, 0)
+        wm = np.where(wet[im], wm, 0)
+        span = (np.where(wp > 0, 1.0, 0.0) + np.where(wm > 0, 1.0, 0.0)) * delta
+        cols = np.arange(M)
+        up, um = u[wp, cols], u[wm, cols]
+        vp, vm = v[wp, cols], v[wm, cols]
+        safe = np.where(span > 0, span, 1.0)
+        jac[:, axis, 0] = np.where(span > 0, (up - um) / safe, 0.0)
+        jac[:, axis, 1] = np.where(span > 0, (vp - vm) / safe, 0.0)
     return np.stack([u[0], v[0]], 1), jac
 
 
-def _rays(flow, start, t0, tau, speed, M, n, delta):
+def _on_land(grid: Grid, pts: np.ndarray) -> np.ndarray:
+    # True for points in land cells or outside the domain
+    i = np.floor((pts[:, 0] - grid.x[0]) / grid.dx).astype(int)
+    j = np.floor((pts[:, 1] - grid.y[0]) / grid.dy).astype(int)
+    out = (i < 0) | (i >= grid.nx) | (j < 0) | (j >= grid.ny)
+    ok = ~out
+    out[ok] = grid.land[j[ok], i[ok]]
+    return out
+
+
+def _rays(flow, start, t0, tau, speed, M, n, delta, grid):
     theta = 2 * np.pi * np.arange(M) / M
     x = np.tile(np.asarray(start, dtype=float), (M, 1))
     p = np.stack([np.cos(theta), np.sin(theta)], 1)
@@ -145,7 +179,7 @@ def _rays(flow, start, t0, tau, speed, M, n, delta):
     h = tau / n
 
     def rhs(x, p, t):
-        V, jac = _velocity_and_jacobian(flow, x, t, delta)
+        V, jac = _velocity_and_jacobian(flow, x, t, delta, grid)
         pn = p / np.hypot(p[:, 0], p[:, 1])[:, None]
         return speed * pn + V, -np.einsum("kij,kj->ki", jac, p)
 
@@ -155,23 +189,28 @@ def _rays(flow, start, t0, tau, speed, M, n, delta):
         a2, b2 = rhs(x + 0.5 * h * a1, p + 0.5 * h * b1, t + 0.5 * h)
         a3, b3 = rhs(x + 0.5 * h * a2, p + 0.5 * h * b2, t + 0.5 * h)
         a4, b4 = rhs(x + h * a3, p + h * b3, t + h)
-        x = x + h / 6 * (a1 + 2 * a2 + 2 * a3 + a4)
-        p = p + h / 6 * (b1 + 2 * b2 + 2 * b3 + b4)
-        p = p / np.hypot(p[:, 0], p[:, 1])[:, None]
+        x_new = x + h / 6 * (a1 + 2 * a2 + 2 * a3 + a4)
+        p_new = p + h / 6 * (b1 + 2 * b2 + 2 * b3 + b4)
+        p_new = p_new / np.hypot(p_new[:, 0], p_new[:, 1])[:, None]
+        x, p = x_new, p_new
         t += h
         xs[j + 1], ps[j + 1] = x, p
     return t0 + h * np.arange(n + 1), xs, ps
 
 
 def start_front(flow: Flow, grid: Grid, start, speed: float, t0: float, radius: float,
-                *, n: int = 24) -> StartFront:
+                *, n: int = 24, obstacles=(), clearance: float = 0.0) -> StartFront:
     """The start front of size ``radius`` (τ = radius / F), halved until it neither touches
-    land nor leaves the domain nor has folded (a caustic).
+    land nor leaves the domain nor has folded (a caustic), and until its rays stay
+    ``clearance`` away from every obstacle (at the rays' own times).
 
     It is never made smaller than two cells, which the scheme could not resolve: a start that
     close to a coast or the domain's edge keeps a front that overlaps them. Its water part is
     then the exact set where the coast is straight at that scale (the walls only clip it), and
-    land cells never take values from it.
+    land cells never take values from it. Only a front that still folds at two cells (a start
+    on a coast's corner in a sheared current: the rays that reach the coast stop there and
+    their chord crosses the others) is halved further, to half a cell at the least; arrival
+    times near such a start are then accurate to about a cell.
     """
     h = max(grid.dx, grid.dy)
     M = int(max(256, np.ceil(2 * np.pi * radius / (0.25 * min(grid.dx, grid.dy)))))
@@ -179,30 +218,41 @@ def start_front(flow: Flow, grid: Grid, start, speed: float, t0: float, radius: 
     tau = radius / speed
     smallest = 2.0 * h / speed
     while True:
-        times, xs, ps = _rays(flow, start, t0, tau, speed, M, n, delta)
+        times, xs, ps = _rays(flow, start, t0, tau, speed, M, n, delta, grid)
         poly = xs[-1]
-        if not _star_shaped(poly):
-            if tau <= smallest:
-                raise RuntimeError("the start front folds even at two cells: the current's "
+        if not _simple(poly):
+            if tau <= 0.25 * smallest * (1 + 1e-9):
+                raise RuntimeError("the start front folds even at half a cell: the current's "
                                    "gradient is unresolved by the grid near the start")
-            tau = max(0.5 * tau, smallest)
+            tau = max(0.5 * tau, smallest) if tau > smallest * (1 + 1e-9) else 0.5 * tau
             continue
         lo = np.array([grid.x[0], grid.y[0]]) + 1.5 * h
         hi = np.array([grid.x[1], grid.y[1]]) - 1.5 * h
-        clear = bool(((poly > lo) & (poly < hi)).all()) and not _touches_land(grid, xs, h)
-        if clear or tau <= smallest:
+        clear = bool(((poly > lo) & (poly < hi)).all()) and not _touches_land(grid, xs, h) \
+            and _clear_of(obstacles, times, xs, clearance)
+        if clear or tau <= smallest * (1 + 1e-9):
             break
         tau = max(0.5 * tau, smallest)
     return StartFront(start=tuple(map(float, start)), t0=t0, tau=tau, speed=speed, times=times,
                       xs=xs, ps=ps)
 
 
-def _star_shaped(poly: np.ndarray) -> bool:
-    """True when the front's angle about its centroid increases monotonically: no caustic
-    (crossing rays) has formed yet, so every ray still reaches the front."""
-    c = poly.mean(axis=0)
-    ang = np.unwrap(np.arctan2(poly[:, 1] - c[1], poly[:, 0] - c[0]))
-    return bool((np.diff(ang) > 0).all() and ang[-1] - ang[0] < 2 * np.pi)
+def _clear_of(obstacles, times, xs, clearance: float) -> bool:
+    # every ray point at least ``clearance`` from every obstacle at the same time
+    tt = np.broadcast_to(times[:, None], xs.shape[:2])
+    return all(float(np.min(ob.signed_distance(xs[..., 0], xs[..., 1], tt))) >= clearance
+               for ob in obstacles)
+
+
+def _simple(poly: np.ndarray) -> bool:
+    """True while the front traced by the rays (in the order of their initial directions) is a
+    simple counter-clockwise curve: no caustic (crossing rays) has formed yet, so every ray
+    still reaches the front. (A strong shear may make the front long and thin, not star-shaped,
+    and still exact.)"""
+    import shapely
+
+    ring = shapely.LinearRing(poly)
+    return bool(ring.is_simple and ring.is_ccw)
 
 
 def _touches_land(grid: Grid, xs: np.ndarray, margin: float) -> bool:

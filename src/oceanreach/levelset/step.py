@@ -23,6 +23,7 @@ import numba as nb
 import numpy as np
 
 from oceanreach.levelset import kernels as K
+from oceanreach.levelset import obstacles as O
 
 __all__ = ["NORMAL_KIND", "advance", "first_half_step"]
 
@@ -42,7 +43,9 @@ def _free(a, b, c):
 
 
 @_jit
-def _normal_substep(kind, buffers, inp, keep, spans, h, speed, idx, idy, stage_a, stage_b):
+def _normal_substep(kind, buffers, inp, keep, spans, h, speed, idx, idy, stage_a, stage_b, frozen,
+                    frozen_info):
+    # ``frozen``: cells inside obstacles, where the normal speed is zero (Eq. 10)
     src = inp
     for s in range(stage_a.shape[0]):
         dst = _free(keep, inp, src)
@@ -55,33 +58,48 @@ def _normal_substep(kind, buffers, inp, keep, spans, h, speed, idx, idy, stage_a
         else:
             K.normal_weno5(buffers[src], buffers[inp], buffers[dst], spans, h, speed, idx, idy,
                            stage_a[s], stage_b[s])
+        if frozen.shape[0] > 0:
+            O.freeze_cells(buffers[src], buffers[inp], buffers[dst], frozen, frozen_info, stage_a[s],
+                           stage_b[s])
         src = dst
     return src
 
 
 @_jit
-def _advection_substep(buffers, inp, keep, spans, h, uf, vf, idx, idy, stage_a, stage_b):
+def _advection_substep(buffers, inp, keep, spans, h, uf, vf, idx, idy, stage_a, stage_b, carried,
+                       carried_vel):
+    # ``carried``: cells inside obstacles, advected with the obstacle's velocity (Eq. 11)
     src = inp
     for s in range(stage_a.shape[0]):
         dst = _free(keep, inp, src)
         K.advect_mc(buffers[src], buffers[inp], buffers[dst], spans, h, uf, vf, idx, idy,
                     stage_a[s], stage_b[s])
+        if carried.shape[0] > 0:
+            O.advect_cells(buffers[src], buffers[inp], buffers[dst], carried, carried_vel, h, idx,
+                           idy, stage_a[s], stage_b[s])
         src = dst
     return src
 
 
 @_jit
-def first_half_step(buffers, cur, spans, dt, speed, dx, dy, kind, stage_a, stage_b):
+def first_half_step(buffers, cur, spans, dt, speed, dx, dy, kind, stage_a, stage_b, frozen,
+                    frozen_info):
     """``Q_0 = N(Δt_0/2) P_0``: the first half step of normal motion; returns the buffer."""
     return _normal_substep(kind, buffers, cur, cur, spans, 0.5 * dt, speed, 1.0 / dx, 1.0 / dy,
-                           stage_a, stage_b)
+                           stage_a, stage_b, frozen, frozen_info)
 
 
 @_jit
 def advance(buffers, cur, level, spans, edges, uf, vf, stack_u, stack_v, slots, weights, arrival,
-            goals, goal_phi, goal_time, geom, t, dt, dt_next, speed, kind, stage_a, stage_b):
+            rearrival, goals, goal_phi, goal_time, geom, t, dt, dt_next, speed, kind, stage_a, stage_b,
+            carried, carried_vel, frozen, frozen_info):
     """Advance ``Q = buffers[cur]`` by a step ``dt`` (the next one being ``dt_next``) and the
     level set at the time levels, ``level``, from ``t`` to ``t + dt``.
+
+    Obstacles: ``carried`` (n, 2) and ``carried_vel`` (n, 3) are the band cells inside
+    obstacles at ``t + dt/2`` with their obstacle's velocity and least level-set value
+    (advection, Eq. 11); ``frozen`` and ``frozen_info`` those at ``t + dt`` (normal motion,
+    Eq. 10; their arrival is not recorded while they are covered).
 
     Returns ``(new cur, min |φ| on the band's edge)``. ``geom = (x0, y0, dx, dy, nx, ny)``;
     ``goal_phi`` and ``goal_time`` (NaN until reached) are updated in place, ``arrival`` too.
@@ -91,11 +109,17 @@ def advance(buffers, cur, level, spans, edges, uf, vf, stack_u, stack_v, slots, 
     idx = 1.0 / dx
     idy = 1.0 / dy
     K.interpolate_faces(stack_u, stack_v, slots, weights, uf, vf, spans)
-    r = _advection_substep(buffers, cur, cur, spans, dt, uf, vf, idx, idy, stage_a, stage_b)
+    r = _advection_substep(buffers, cur, cur, spans, dt, uf, vf, idx, idy, stage_a, stage_b,
+                           carried, carried_vel)
     q = _normal_substep(kind, buffers, r, r, spans, 0.5 * (dt + dt_next), speed, idx, idy,
-                        stage_a, stage_b)
+                        stage_a, stage_b, frozen, frozen_info)
     theta = dt / (dt + dt_next) if dt + dt_next > 0.0 else 1.0
-    K.record_arrival(level, buffers[r], buffers[q], theta, arrival, spans, t, dt)
+    saved = np.empty(frozen.shape[0])
+    if frozen.shape[0] > 0:
+        O.hold_arrival(arrival, rearrival, frozen, saved)
+    K.record_arrival(level, buffers[r], buffers[q], theta, arrival, rearrival, spans, t, dt)
+    if frozen.shape[0] > 0:
+        O.release_arrival(arrival, rearrival, frozen, saved)
     for k in range(goals.shape[0]):
         if not np.isnan(goal_time[k]):
             continue

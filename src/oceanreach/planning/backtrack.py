@@ -83,6 +83,24 @@ def _into_water(grid, p: np.ndarray) -> np.ndarray:
     return best
 
 
+def _out_of_obstacles(obstacles, p: np.ndarray, t: float, clearance: float) -> np.ndarray:
+    """The point, pushed out along the distance gradient of any obstacle it is closer to
+    than ``clearance`` at time ``t``: the front never holds points inside an obstacle, so
+    the route does not either (where it would, the zero level it is projected onto is the
+    edge that a moving obstacle is cutting into the reached set, which no route follows)."""
+    for ob in obstacles:
+        d = float(ob.signed_distance(p[0], p[1], t))
+        if d >= clearance:
+            continue
+        e = 1e-6 + 1e-3 * clearance
+        gx = float(ob.signed_distance(p[0] + e, p[1], t) - ob.signed_distance(p[0] - e, p[1], t))
+        gy = float(ob.signed_distance(p[0], p[1] + e, t) - ob.signed_distance(p[0], p[1] - e, t))
+        n = np.hypot(gx, gy)
+        if n > 0:
+            p = p + (clearance - d) * np.array([gx, gy]) / n
+    return p
+
+
 class _Field:
     """Bilinear interpolation of cell-centred fields that ignores NaN corners."""
 
@@ -107,10 +125,51 @@ class _Field:
         return out
 
 
-def _normals_around(field: _Field, goal, offset: float):
+class _Levels:
+    """The level set φ(x, s) kept by the solve among moving obstacles (the reachable set is
+    then not monotone in time, and a route may pass a point after the front first reached it):
+    values and gradients on the 4 × 4 cells around the point at time s, interpolated
+    bilinearly. The route is backtracked on the zero level of φ(·, s) (Eq. 8 as written)."""
+
+    def __init__(self, grid, history):
+        self.grid = grid
+        self.history = history
+
+    def __call__(self, x: float, y: float, s: float):
+        g = self.grid
+        fx = np.clip((x - g.x[0]) / g.dx - 0.5, 0.0, g.nx - 1.0)
+        fy = np.clip((y - g.y[0]) / g.dy - 0.5, 0.0, g.ny - 1.0)
+        i = min(int(fx), g.nx - 2)
+        j = min(int(fy), g.ny - 2)
+        j0, i0 = max(j - 1, 0), max(i - 1, 0)
+        P = self.history.block(s, slice(j0, min(j + 3, g.ny)), slice(i0, min(i + 3, g.nx)))
+        gx = _axis_gradient(P, 1, g.dx)
+        gy = _axis_gradient(P, 0, g.dy)
+        tx, ty = fx - i, fy - j
+        w = np.array([(1 - tx) * (1 - ty), tx * (1 - ty), (1 - tx) * ty, tx * ty])
+        jj, ii = j - j0, i - i0
+        out = []
+        for f in (P, gx, gy):
+            v = np.array([f[jj, ii], f[jj, ii + 1], f[jj + 1, ii], f[jj + 1, ii + 1]])
+            ok = np.isfinite(v)
+            ws = w[ok].sum()
+            out.append(float(np.dot(w[ok], v[ok]) / ws) if ws > 1e-12 else np.nan)
+        return out
+
+
+class _Untimed:
+    # the first-arrival field, the same at every time
+    def __init__(self, field: _Field):
+        self.field = field
+
+    def __call__(self, x: float, y: float, s: float):
+        return self.field(x, y)
+
+
+def _normals_around(field, goal, offset: float, s: float):
     out = []
     for ox, oy in ((offset, 0), (-offset, 0), (0, offset), (0, -offset)):
-        T, gx, gy = field(goal[0] + ox, goal[1] + oy)
+        T, gx, gy = field(goal[0] + ox, goal[1] + oy, s)
         if np.isfinite(T) and np.hypot(gx, gy) > 0:
             out.append((T, np.array([gx, gy]) / np.hypot(gx, gy)))
     return out
@@ -122,15 +181,15 @@ def _spread(normals) -> float:
     return float(np.arccos(np.clip(min(dots), -1.0, 1.0))) if dots else 0.0
 
 
-def _ridge_branch(result: ReachResult, field: _Field, goal) -> tuple[np.ndarray | None, bool]:
+def _ridge_branch(result: ReachResult, field, goal, s: float) -> tuple[np.ndarray | None, bool]:
     """At a goal where two optimal routes meet (a ridge of T), the normal of the side reached
     first; ``(None, True)`` elsewhere.
 
     Across a ridge the normal jumps: its spread around the goal stays the same when the probe
     distance doubles, where a smooth field's spread would double with it."""
     h = min(result.grid.dx, result.grid.dy)
-    near = _normals_around(field, goal, 0.75 * h)
-    far = _normals_around(field, goal, 1.5 * h)
+    near = _normals_around(field, goal, 0.75 * h, s)
+    far = _normals_around(field, goal, 1.5 * h, s)
     if len(near) < 2 or len(far) < 2:
         return None, True
     s_near, s_far = _spread(near), _spread(far)
@@ -143,38 +202,46 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
               step: float | None = None) -> Route:
     """The time-optimal route from ``result.start`` to ``goal`` (Eq. 8)."""
     grid, flow, F, disc = result.grid, result.flow, result.speed, result.disc
-    gx, gy = arrival_gradient(result)
-    field = _Field(grid, result.arrival, gx, gy)
+    levels = result.history is not None and result.rearrival is not None
+    if levels:
+        field = _Levels(grid, result.history)
+    else:
+        gx, gy = arrival_gradient(result)
+        field = _Untimed(_Field(grid, result.arrival, gx, gy))
     t_disc = disc.t0 + disc.tau
     if step is None:
         vmax = flow.max_speed(result.t0, arrival_time) or 0.0
         step = 0.5 * min(grid.dx, grid.dy) / (F + vmax)
 
     def vel(p, t):
-        u, v = flow.velocity(np.array([p[0]]), np.array([p[1]]), t)
+        # (an intermediate Runge–Kutta point may stray past a wall: take the wall's current)
+        x = min(max(p[0], grid.x[0]), grid.x[1])
+        y = min(max(p[1], grid.y[0]), grid.y[1])
+        u, v = flow.velocity(np.array([x]), np.array([y]), t)
         return np.array([float(u[0]), float(v[0])])
 
-    def normal(p, fallback):
-        _, ax, ay = field(p[0], p[1])
+    def normal(p, s, fallback):
+        _, ax, ay = field(p[0], p[1], s)
         n = np.hypot(ax, ay)
         if not np.isfinite(n) or n == 0.0:
             return fallback
         return np.array([ax, ay]) / n
 
-    first, unique = _ridge_branch(result, field, goal)
+    first, unique = _ridge_branch(result, field, goal, float(arrival_time))
     p = np.array(goal, dtype=float)
     t = float(arrival_time)
-    n_prev = first if first is not None else normal(p, None)
+    n_prev = first if first is not None else normal(p, t, None)
     if n_prev is None:
         n_prev = np.array(goal) - np.array(result.start)
         n_prev = n_prev / max(np.hypot(*n_prev), 1e-300)
+    cell = min(grid.dx, grid.dy)
     ts, ps = [t], [p.copy()]
     forced = first
     while t > t_disc + 1e-9 * step:
         h = min(step, t - t_disc)  # the last step lands on the start front's time
 
         def rhs(q, s, forced=forced, n_prev=n_prev):
-            n = forced if forced is not None else normal(q, n_prev)
+            n = forced if forced is not None else normal(q, s, n_prev)
             return -(F * n + vel(q, s))
 
         k1 = rhs(p, t)
@@ -185,12 +252,18 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
         p = p + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
         t -= h
         # project onto the isochrone T = t (Appendix A.2)
-        Tp, ax, ay = field(p[0], p[1])
+        Tp, ax, ay = field(p[0], p[1], t)
         g2 = ax * ax + ay * ay
         if np.isfinite(Tp) and g2 > 0:
-            p = p - (Tp - t) * np.array([ax, ay]) / g2
+            # onto T = t, or onto φ(·, t) = 0 when the level sets are kept; never by more
+            # than a cell (a kink's one-sided gradient must not fling the point across a gap)
+            move = (Tp if levels else Tp - t) * np.array([ax, ay]) / g2
+            size = float(np.hypot(*move))
+            p = p - (move if size <= cell else move * (cell / size))
+        if result.obstacles:
+            p = _out_of_obstacles(result.obstacles, p, t, 0.5 * cell)
         p = _into_water(grid, p)
-        n_prev = normal(p, n_prev)
+        n_prev = normal(p, t, n_prev)
         ts.append(t)
         ps.append(p.copy())
     # inside the start front: the characteristic (the exact optimal route) ending there

@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import replace
 
+from oceanreach.errors import ObstacleViolation
 from oceanreach.flows.base import Flow
 from oceanreach.grid import Grid
 from oceanreach.levelset.result import ReachResult
@@ -27,6 +28,7 @@ def plan(
     t0: float = 0.0,
     t_max: float | None = None,
     settings: Settings | str | None = None,
+    obstacles: Sequence = (),
     name: str = "vehicle",
     simulate: bool = True,
 ) -> Route:
@@ -45,17 +47,21 @@ def plan(
     settings : Settings or preset name
         ``"default"`` (second order; meets 0.1 % on the benchmark at 201×101), ``"fast"``,
         ``"accurate"``, or a :class:`Settings`.
+    obstacles : sequence of Obstacle
+        Forbidden regions, possibly moving (:mod:`oceanreach.obstacles`). The route avoids
+        them; its clearance from each (at the same time) is in ``route.clearances``.
     simulate : bool
         Re-simulate the heading schedule open-loop and store the miss distance.
 
     Raises
     ------
     PlanningError
-        Bad input (named), or :class:`UnreachableGoal`.
+        Bad input (named), :class:`UnreachableGoal`, or :class:`ObstacleViolation` when a
+        route enters an obstacle (a failure of the solve, never silently returned).
     """
     goal = grid.check_point("goal", goal)
     return plan_many(flow, grid, start=start, goals=[goal], speed=speed, t0=t0, t_max=t_max,
-                     settings=settings, names=[name], simulate=simulate)[0]
+                     settings=settings, obstacles=obstacles, names=[name], simulate=simulate)[0]
 
 
 def plan_many(
@@ -68,12 +74,14 @@ def plan_many(
     t0: float = 0.0,
     t_max: float | None = None,
     settings: Settings | str | None = None,
+    obstacles: Sequence = (),
     names: Sequence[str] | None = None,
     simulate: bool = True,
 ) -> list[Route]:
     """Routes from one start and release time to several goals, sharing one forward solve.
 
-    Each route's ``info["reach"]`` holds the shared :class:`ReachResult`.
+    Each route's ``info["reach"]`` holds the shared :class:`ReachResult`; with obstacles,
+    ``route.clearances`` the smallest clearance from each.
     """
     if isinstance(settings, str):
         settings = Settings.preset(settings)
@@ -81,10 +89,36 @@ def plan_many(
     if names is None:
         names = [f"vehicle-{k + 1}" for k in range(len(goals))] if len(goals) > 1 else ["vehicle"]
     result: ReachResult = reach(flow, grid, start=start, speed=speed, t0=t0, goals=goals,
-                                t_max=t_max, settings=settings)
+                                t_max=t_max, settings=settings, obstacles=obstacles)
     routes = []
     for name, goal, t_arr in zip(names, result.goals, result.goal_times, strict=True):
         route = backtrack(result, goal, t_arr, name=name)
         miss = miss_distance(route, flow) if simulate else float("nan")
-        routes.append(replace(route, miss_distance=miss, info={"reach": result}))
+        clearances = check_clearance(route, result.obstacles, grid)
+        routes.append(replace(route, miss_distance=miss, clearances=clearances,
+                              info={"reach": result}))
     return routes
+
+
+#: a route may graze an obstacle by this fraction of a cell (backtracking's own error) before
+#: it counts as entering it
+CLEARANCE_TOLERANCE = 0.1
+
+
+def check_clearance(route: Route, obstacles, grid: Grid) -> tuple:
+    """The route's smallest clearance from each obstacle at the same time, sampled every
+    tenth of a cell along the route (and the obstacle's own motion), refined to the minimum.
+
+    Raises :class:`ObstacleViolation` when the route enters an obstacle by more than
+    ``CLEARANCE_TOLERANCE`` cells.
+    """
+    h = min(grid.dx, grid.dy)
+    out = tuple(ob.clearance_along(route.t, route.xy, spacing=0.1 * h) for ob in obstacles)
+    bad = [c for c in out if c.distance < -CLEARANCE_TOLERANCE * h]
+    if bad:
+        c = min(bad, key=lambda c: c.distance)
+        raise ObstacleViolation(
+            f"route {route.name!r} enters obstacle {c.obstacle!r} by {-c.distance:.3g} at "
+            f"t = {c.t:g}, (x, y) = ({c.x:g}, {c.y:g}); the grid may be too coarse for the "
+            "obstacle (refine it, or raise Settings.obstacle_margin)", route=route)
+    return out

@@ -35,6 +35,9 @@ class Route:
     unique : bool
         False when the goal lies where two optimal routes meet (a ridge of the arrival-time
         field); this route is then one of the optimal ones.
+    clearances : tuple of Clearance
+        With obstacles: for each, the smallest distance between the route and the obstacle's
+        boundary at the same time, and where and when it occurs.
     name : str
     """
 
@@ -48,6 +51,7 @@ class Route:
     arrival_time: float
     miss_distance: float = float("nan")
     unique: bool = True
+    clearances: tuple = ()
     name: str = "vehicle"
     info: dict = field(default_factory=dict)
 
@@ -93,6 +97,7 @@ class Route:
             "length": self.length,
             "miss_distance": float(self.miss_distance),
             "unique": bool(self.unique),
+            **({"clearances": [c.summary() for c in self.clearances]} if self.clearances else {}),
         }
 
     def __repr__(self) -> str:

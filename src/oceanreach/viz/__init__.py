@@ -4,6 +4,7 @@ Import it explicitly (``from oceanreach import viz``); the core package never im
 planning works without a plotting backend.
 """
 
+from oceanreach.viz.obstacles import plot_avoidance, save_animation
 from oceanreach.viz.plan import plot_plan, save_figure
 from oceanreach.viz.plots import (
     ROUTE_COLORS,
@@ -11,16 +12,20 @@ from oceanreach.viz.plots import (
     plot_flow,
     plot_fronts,
     plot_land,
+    plot_obstacles,
     plot_route,
 )
 
 __all__ = [
     "ROUTE_COLORS",
     "plot_arrival_time",
+    "plot_avoidance",
     "plot_flow",
     "plot_fronts",
     "plot_land",
+    "plot_obstacles",
     "plot_plan",
     "plot_route",
+    "save_animation",
     "save_figure",
 ]

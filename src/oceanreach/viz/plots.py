@@ -32,6 +32,7 @@ __all__ = [
     "plot_flow",
     "plot_fronts",
     "plot_land",
+    "plot_obstacles",
     "plot_route",
 ]
 
@@ -353,3 +354,34 @@ def plot_route(route, ax=None, color=None, label=None, markers=True, heading_eve
 
 
 # ---------------------------------------------------------------------------- composite
+
+
+# ---------------------------------------------------------------------------- obstacles
+def plot_obstacles(obstacles, t, ax=None, color="0.25", alpha=0.45, labels=True):
+    """Draw obstacles where they are at time ``t``: shaded regions with a dark outline.
+
+    Parameters
+    ----------
+    obstacles : sequence of oceanreach.obstacles.Obstacle
+    t : float
+        Time at which the obstacles are drawn.
+    ax : matplotlib.axes.Axes, optional
+    color : color, optional
+        Fill colour (drawn at ``alpha``); outlines are black.
+    labels : bool, optional
+        Write each obstacle's name at its centre.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+    """
+    ax = _axes(ax)
+    for ob in obstacles:
+        xy = ob.outline(float(t))
+        ax.fill(xy[:, 0], xy[:, 1], color=color, alpha=alpha, zorder=3.5, gid="oceanreach-obstacle")
+        ax.plot(xy[:, 0], xy[:, 1], color="black", lw=0.9, zorder=3.6)
+        if labels:
+            c = ob.position(float(t))
+            ax.text(c[0], c[1], ob.name, ha="center", va="center", fontsize=7, zorder=3.7,
+                    path_effects=_halo(2.0))
+    return ax
