@@ -18,7 +18,7 @@ __all__ = ["History"]
 
 
 class History:
-    """Snapshots ``φ(·, t_k)`` (ny, nx) float32, NaN on land; at most ``budget`` bytes."""
+    """Snapshots ``φ(·, t_k)`` (ny, nx) float32 (land read as NaN); at most ``budget`` bytes."""
 
     def __init__(self, shape: tuple[int, int], budget: float = 1.0e9) -> None:
         self.shape = shape
@@ -34,8 +34,7 @@ class History:
         if (self._count - 1) % self.stride:
             return
         g = GHOST
-        frame = level[g:-g, g:-g].astype(np.float32)
-        frame[level[g:-g, g:-g] > LAND_THRESHOLD] = np.nan
+        frame = level[g:-g, g:-g].astype(np.float32)  # land (1e30) stays huge; NaN when read
         self.times.append(float(t))
         self.frames.append(frame)
         if len(self.frames) >= self.capacity:
@@ -51,10 +50,13 @@ class History:
         ts = self.times
         k = int(np.searchsorted(ts, t))
         if k <= 0:
-            return self.frames[0][js, is_].astype(float)
-        if k >= len(ts):
-            return self.frames[-1][js, is_].astype(float)
-        w = (t - ts[k - 1]) / (ts[k] - ts[k - 1])
-        a = self.frames[k - 1][js, is_].astype(float)
-        b = self.frames[k][js, is_].astype(float)
-        return (1.0 - w) * a + w * b
+            out = self.frames[0][js, is_].astype(float)
+        elif k >= len(ts):
+            out = self.frames[-1][js, is_].astype(float)
+        else:
+            w = (t - ts[k - 1]) / (ts[k] - ts[k - 1])
+            a = self.frames[k - 1][js, is_].astype(float)
+            b = self.frames[k][js, is_].astype(float)
+            out = (1.0 - w) * a + w * b
+        out[out > LAND_THRESHOLD] = np.nan
+        return out

@@ -12,8 +12,9 @@ distance < margin): the front stops at the centres of such cells, so a margin of
 the discrete front — and the routes backtracked in it — outside the exact region, at the price
 of an obstacle up to one cell larger.
 
-The solver only needs objects with ``kernel() -> (kind, params, vertices)``, ``position(t)``,
-``velocity(t)``, ``max_speed(t0, t1)`` and ``shape.extent`` (:class:`oceanreach.obstacles.Obstacle`).
+The solver only needs objects with ``kernel() -> (kind, params, vertices)``,
+``state(t) -> (x, y, u, v)``, ``max_speed(t0, t1)``, ``signed_distance(x, y, t)`` and
+``shape.extent`` (:class:`oceanreach.obstacles.Obstacle`).
 """
 
 from __future__ import annotations
@@ -246,6 +247,8 @@ class ObstacleCells:
         cap = sum(int((2 * (e + margin) / h + 3) ** 2) for e in self.extents)
         self.cap = max(cap, 1)
         self.empty = (np.zeros((0, 2), dtype=np.int64), np.zeros((0, 3)))
+        self.centres = np.zeros((m, 2))
+        self.vels = np.zeros((m, 2))
 
     def __len__(self) -> int:
         return len(self.obstacles)
@@ -258,8 +261,10 @@ class ObstacleCells:
         obstacle's velocity (u, v) and the least level-set value there (see :func:`list_cells`)."""
         if not self.obstacles:
             return self.empty
-        centres = np.array([ob.position(t) for ob in self.obstacles], dtype=float).reshape(-1, 2)
-        vels = np.array([ob.velocity(t) for ob in self.obstacles], dtype=float).reshape(-1, 2)
+        centres = self.centres
+        vels = self.vels
+        for k, ob in enumerate(self.obstacles):
+            centres[k, 0], centres[k, 1], vels[k, 0], vels[k, 1] = ob.state(t)
         cells = np.empty((self.cap, 2), dtype=np.int64)
         vel = np.empty((self.cap, 3))
         x0, y0, dx, dy = self.geom

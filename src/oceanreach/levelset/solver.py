@@ -161,12 +161,12 @@ def reach(
     swept_mask = np.zeros(water.shape, dtype=bool)
 
     def time_step(t):
-        # the CFL step with F + |V| (Eq. A.2's advection) and √2 F (a full step of normal
-        # motion across a diagonal), never past t_max
+        # the CFL step with F + |V| (Eq. A.2's advection), √2 F (a full step of normal
+        # motion across a diagonal) and the obstacles' speeds, never past t_max
         vmax = sampler.speed_bound(t, t + h / F)
-        if packed:
-            vmax = max(vmax, packed.max_speed(t, t + h / F))
-        return min(settings.cfl * h / max(F + vmax, np.sqrt(2.0) * F), t_max - t)
+        # inside obstacles the front moves at their own speed only (Eq. 11)
+        vobs = packed.max_speed(t, t + h / F) if packed else 0.0
+        return min(settings.cfl * h / max(F + vmax, np.sqrt(2.0) * F, vobs), t_max - t)
 
     t = t0 + disc.tau
     level = buffers[0].copy()  # the level set at the time levels, for the records
@@ -199,7 +199,9 @@ def reach(
         dt_next = time_step(t + dt)
         slots, weights = sampler.at(t + 0.5 * dt)
         carried, carried_vel = packed.at(t + 0.5 * dt, inband)
-        frozen, frozen_info = packed.at(t + dt, inband)
+        # (off the band too: there the frozen stage raises φ, which carves the obstacle out of
+        # a region reached long ago)
+        frozen, frozen_info = packed.at(t + dt, inband, band_only=False)
         cur, edge_min = advance(buffers, cur, level, spans, edges, uf, vf, sampler.stack_u,
                                 sampler.stack_v, slots, weights, arrival, rearrival, goal_xy, goal_phi,
                                 goal_time, geom, t, dt, dt_next, F, kind, stage_a, stage_b,
@@ -210,8 +212,7 @@ def reach(
         steps += 1
         swept = False
         if packed:
-            everywhere, floors = packed.at(t, inband, band_only=False)
-            swept = carve(buffers, level, everywhere, floors, inband, water, swept_mask)
+            swept = carve(buffers, level, frozen, frozen_info, inband, water, swept_mask)
         if history is not None:
             history.record(t, level)
         if progress is not None:

@@ -52,6 +52,12 @@ class Motion(ABC):
         """Times at which the motion is defined."""
         return (-np.inf, np.inf)
 
+    def state(self, t: float) -> tuple[float, float, float, float]:
+        """``(x, y, u, v)`` at one time (the level-set solve asks twice a step)."""
+        p = self.position(float(t))
+        v = self.velocity(float(t))
+        return float(p[0]), float(p[1]), float(v[0]), float(v[1])
+
     @abstractmethod
     def max_speed(self, t0: float, t1: float) -> float:
         """An upper bound of ``|velocity|`` over ``[t0, t1]``."""
@@ -81,6 +87,9 @@ class Fixed(Motion):
     def max_speed(self, t0, t1):
         return 0.0
 
+    def state(self, t):
+        return float(self.p[0]), float(self.p[1]), 0.0, 0.0
+
     @property
     def steady(self) -> bool:
         return True
@@ -107,6 +116,11 @@ class ConstantVelocity(Motion):
 
     def max_speed(self, t0, t1):
         return float(np.hypot(*self.v))
+
+    def state(self, t):
+        dt = float(t) - self.t0
+        vx, vy = float(self.v[0]), float(self.v[1])
+        return float(self.p[0]) + vx * dt, float(self.p[1]) + vy * dt, vx, vy
 
 
 class Patrol(Motion):

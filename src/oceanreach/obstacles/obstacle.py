@@ -73,6 +73,10 @@ class Obstacle:
     def max_speed(self, t0: float, t1: float) -> float:
         return self.motion.max_speed(t0, t1)
 
+    def state(self, t: float) -> tuple[float, float, float, float]:
+        """Position and velocity at one time, as plain floats ``(x, y, u, v)``."""
+        return self.motion.state(t)
+
     def time_span(self) -> tuple[float, float]:
         return self.motion.time_span()
 

@@ -118,37 +118,41 @@ class Circle(Ellipse):
 def _ellipse_distance(u, v, a, b):
     """Exact signed distance to the ellipse ``(u/a)² + (v/b)² = 1`` (Eberly's method).
 
-    By symmetry the point is taken to the first quadrant. The nearest boundary point is
-    ``(a² u / (t + a²), b² v / (t + b²))`` for the root t of
-    ``G(t) = (a u / (t + a²))² + (b v / (t + b²))² − 1``, which is monotone on ``t > −min(a, b)²``;
-    it is found by bisection (60 halvings: round-off). Inside points on the major axis closer
-    to the centre than ``(a² − b²) / a`` (where G has no root) have their nearest point off
-    the axis, in closed form.
+    By symmetry the point is taken to the first quadrant, with a ≥ b. The nearest boundary
+    point is ``(a² u / (s + a² − b²), b² v / s)`` for the root s of
+    ``G(s) = (a u / (s + a² − b²))² + (b v / s)² − 1``, monotone for s > 0 (s = t + b² in
+    Eberly's notation: working in s avoids the cancellation of t + b² next to the major axis).
+    The root is bracketed by ``[b v, b²]`` inside and ``[b², b² + a |p|]`` outside and found by
+    bisection of log s (to round-off). On the major axis (v = 0) the nearest point is the
+    vertex (a, 0), or, inside and closer to the centre than ``(a² − b²) / a``, off the axis in
+    closed form.
     """
     u = np.abs(np.asarray(u, dtype=float))
     v = np.abs(np.asarray(v, dtype=float))
     u, v = np.broadcast_arrays(u, v)
-    swap = b > a
-    if swap:
+    if b > a:
         a, b = b, a
         u, v = v, u
     shape = u.shape
     u = u.ravel()
     v = v.ravel()
     inside = (u / a) ** 2 + (v / b) ** 2 < 1.0
-    lo = np.where(inside, -b * b, 0.0)
-    hi = np.where(inside, 0.0, a * np.hypot(u, v) + 1e-300)
-    for _ in range(60):
-        t = 0.5 * (lo + hi)
-        g = (a * u / (t + a * a)) ** 2 + (b * v / (t + b * b)) ** 2 - 1.0
-        lo = np.where(g > 0.0, t, lo)
-        hi = np.where(g > 0.0, hi, t)
-    t = 0.5 * (lo + hi)
-    px = a * a * u / (t + a * a)
-    py = b * b * v / (t + b * b)
-    d = np.hypot(u - px, v - py)
-    # the axis case: v = 0 inside and u below the evolute's cusp
-    axis = inside & (v == 0.0) & (u < (a * a - b * b) / a)
+    d = np.abs(u - a)  # the axis case at or beyond the evolute's cusp
+    off = v > 0.0
+    if off.any():
+        uo, vo, ino = u[off], v[off], inside[off]
+        lo = np.where(ino, b * vo, b * b)
+        hi = np.where(ino, b * b, b * b + a * np.hypot(uo, vo))
+        c = a * a - b * b
+        with np.errstate(under="ignore"):
+            for _ in range(100):
+                sm = np.sqrt(lo * hi)
+                g = (a * uo / (sm + c)) ** 2 + (b * vo / sm) ** 2 - 1.0
+                lo = np.where(g > 0.0, sm, lo)
+                hi = np.where(g > 0.0, hi, sm)
+        sm = np.sqrt(lo * hi)
+        d[off] = np.hypot(uo - a * a * uo / (sm + c), vo - b * b * vo / sm)
+    axis = ~off & inside & (u < (a * a - b * b) / a)
     if axis.any():
         x0 = a * a * u[axis] / (a * a - b * b)
         y0 = b * np.sqrt(np.clip(1.0 - (x0 / a) ** 2, 0.0, None))
@@ -170,7 +174,9 @@ class Polygon(Shape):
         if not np.isfinite(v).all():
             raise InvalidInput("Polygon.vertices: every coordinate must be finite")
         if np.allclose(v[0], v[-1]):
-            v = v[:-1]
+            v = v[:-1]  # a closing vertex repeated
+        if v.shape[0] < 3:
+            raise InvalidInput(f"Polygon.vertices: need at least 3 distinct vertices, got {v.shape[0]}")
         import shapely
 
         poly = shapely.Polygon(v)
