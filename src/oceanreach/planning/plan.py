@@ -5,7 +5,9 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import replace
 
-from oceanreach.errors import ObstacleViolation
+import numpy as np
+
+from oceanreach.errors import InvalidInput, ObstacleViolation, UnreachableGoal
 from oceanreach.flows.base import Flow
 from oceanreach.grid import Grid
 from oceanreach.levelset.result import ReachResult
@@ -77,21 +79,34 @@ def plan_many(
     obstacles: Sequence = (),
     names: Sequence[str] | None = None,
     simulate: bool = True,
+    unreachable: str = "raise",
 ) -> list[Route]:
     """Routes from one start and release time to several goals, sharing one forward solve.
 
     Each route's ``info["reach"]`` holds the shared :class:`ReachResult`; with obstacles,
-    ``route.clearances`` the smallest clearance from each.
+    ``route.clearances`` the smallest clearance from each. ``unreachable="skip"`` puts None in
+    the place of a goal the front does not reach by ``t_max`` instead of raising
+    :class:`UnreachableGoal` (the other routes are still returned).
     """
+    if unreachable not in ("raise", "skip"):
+        raise InvalidInput(f"unreachable = {unreachable!r}: choose 'raise' or 'skip'")
     if isinstance(settings, str):
         settings = Settings.preset(settings)
     goals = list(goals)
     if names is None:
         names = [f"vehicle-{k + 1}" for k in range(len(goals))] if len(goals) > 1 else ["vehicle"]
-    result: ReachResult = reach(flow, grid, start=start, speed=speed, t0=t0, goals=goals,
-                                t_max=t_max, settings=settings, obstacles=obstacles)
+    try:
+        result: ReachResult = reach(flow, grid, start=start, speed=speed, t0=t0, goals=goals,
+                                    t_max=t_max, settings=settings, obstacles=obstacles)
+    except UnreachableGoal as exc:
+        if unreachable == "raise" or exc.result is None:
+            raise
+        result = exc.result
     routes = []
     for name, goal, t_arr in zip(names, result.goals, result.goal_times, strict=True):
+        if not np.isfinite(t_arr):
+            routes.append(None)
+            continue
         route = backtrack(result, goal, t_arr, name=name)
         miss = miss_distance(route, flow) if simulate else float("nan")
         clearances = check_clearance(route, result.obstacles, grid)

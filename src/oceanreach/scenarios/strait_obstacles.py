@@ -13,7 +13,6 @@ from pathlib import Path
 
 import numpy as np
 
-from oceanreach.errors import UnreachableGoal
 from oceanreach.io.outputs import write_routes_csv, write_summary
 from oceanreach.levelset.settings import Settings
 from oceanreach.obstacles import circle
@@ -39,8 +38,10 @@ PARAMETERS = {
     "speeds": (0.85, 0.88, 0.75),  # westward, top / middle / bottom
     "save_every": 0.05,           # ocean snapshots for the planner
     "preset": "default",
+    "simulate": True,             # re-simulate each heading schedule open-loop (miss distance)
     "figure": True,
     "animation": True,
+    "frames": 48,                 # of the animation
 }
 
 
@@ -64,7 +65,7 @@ def run(out, p: dict, *, quiet: bool = True) -> dict:
     settings = Settings.preset(p["preset"])
     names = [f"vehicle-{k + 1}" for k in range(len(GOALS))]
     common = dict(start=p["start"], goals=GOALS, speed=p["speed"], t0=p["release"],
-                  t_max=p["t_max"], settings=settings)
+                  t_max=p["t_max"], settings=settings, simulate=p["simulate"])
     blind, aware, unreached = _plan(flow, grid, names, obs, common)
     blind = [_with_clearance(r, obs, grid) for r in blind]
     out.mkdir(parents=True, exist_ok=True)
@@ -108,7 +109,7 @@ def run(out, p: dict, *, quiet: bool = True) -> dict:
             save_figure(fig, out / "routes.png", dpi=110)
         if p["animation"]:
             save_animation(out / "routes.gif", flow, grid, aware, obs, p["release"], t_end,
-                           blind=blind, frames=48, fps=8)
+                           blind=blind, frames=p["frames"], fps=8)
     if not quiet:
         for c in comparison:
             d = "unreached" if c["duration"] is None else f"{c['duration']:.3f}"
@@ -122,25 +123,12 @@ def run(out, p: dict, *, quiet: bool = True) -> dict:
 
 def _plan(flow, grid, names, obs, common):
     """Both solves; goals the front does not reach by t_max are reported, not fatal."""
-    goals = list(common["goals"])
-    keep = list(range(len(goals)))
-    unreached = []
-    while True:
-        kw = dict(common, goals=[goals[k] for k in keep])
-        try:
-            blind = plan_many(flow, grid, names=[names[k] for k in keep], **kw)
-            aware = plan_many(flow, grid, names=[names[k] for k in keep], obstacles=obs, **kw)
-            return blind, aware, unreached
-        except UnreachableGoal as exc:
-            res = exc.result
-            times = np.asarray(res.goal_times) if res is not None else np.full(len(keep), np.nan)
-            missing = [keep[i] for i, t in enumerate(times) if not np.isfinite(t)]
-            if not missing:
-                raise
-            unreached += [names[k] for k in missing]
-            keep = [k for k in keep if k not in missing]
-            if not keep:
-                return [], [], unreached
+    blind = plan_many(flow, grid, names=names, unreachable="skip", **common)
+    aware = plan_many(flow, grid, names=names, obstacles=obs, unreachable="skip", **common)
+    unreached = sorted({n for n, b, a in zip(names, blind, aware, strict=True) if b is None or a is None})
+    keep = [n not in unreached for n in names]
+    return ([r for r, k in zip(blind, keep, strict=True) if k],
+            [r for r, k in zip(aware, keep, strict=True) if k], unreached)
 
 
 def _with_clearance(route, obs, grid):
