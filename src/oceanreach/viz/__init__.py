@@ -4,7 +4,7 @@ Import it explicitly (``from oceanreach import viz``); the core package never im
 planning works without a plotting backend.
 """
 
-from oceanreach.viz.obstacles import plot_avoidance, save_animation
+from oceanreach.viz.obstacles import plot_avoidance, plot_wrapping, save_animation
 from oceanreach.viz.plan import plot_plan, save_figure
 from oceanreach.viz.plots import (
     ROUTE_COLORS,
@@ -26,6 +26,7 @@ __all__ = [
     "plot_obstacles",
     "plot_plan",
     "plot_route",
+    "plot_wrapping",
     "save_animation",
     "save_figure",
 ]

@@ -13,7 +13,7 @@ import numpy as np
 
 from oceanreach.viz.plots import ROUTE_COLORS, _frame, _halo, plot_flow, plot_land, plot_obstacles
 
-__all__ = ["plot_avoidance", "save_animation"]
+__all__ = ["plot_avoidance", "plot_wrapping", "save_animation"]
 
 
 def _draw_routes_until(ax, routes, t, *, style="-", lw=1.8, markers=True, zorder=4.0):
@@ -89,6 +89,43 @@ def plot_avoidance(flow, grid, routes, obstacles, times, blind=None, title=None)
     if title:
         fig.suptitle(title, fontsize=11)
     return fig
+
+
+def plot_wrapping(result, times, free=None, ax=None, title=None):
+    """Fig. 1 of the paper: the reachability front among moving obstacles at several times
+    (solid: the zero level of the kept level set φ(·, t)), the obstacle-free front (dotted,
+    from ``free``) and the obstacles where they are at each time (one shade per time).
+
+    ``result`` must come from a solve with moving obstacles (it keeps φ(x, t)).
+    """
+    if result.history is None:
+        raise ValueError("plot_wrapping needs a solve with moving obstacles (it keeps φ(x, t))")
+    grid = result.grid
+    if ax is None:
+        aspect = (grid.y[1] - grid.y[0]) / (grid.x[1] - grid.x[0])
+        _, ax = plt.subplots(figsize=(9.0, 9.0 * aspect + 0.8), constrained_layout=True)
+    plot_land(grid, ax=ax)
+    shades = plt.get_cmap("viridis")(np.linspace(0.1, 0.85, len(times)))
+    full = (slice(None), slice(None))
+    for t, c in zip(times, shades, strict=True):
+        phi = result.history.block(float(t), *full)
+        ax.contour(grid.xc, grid.yc, np.where(np.isfinite(phi), phi, 1.0), [0.0], colors=[c],
+                   linewidths=1.6, zorder=4)
+        for ob in result.obstacles:
+            xy = ob.outline(float(t))
+            ax.fill(xy[:, 0], xy[:, 1], color=c, alpha=0.35, zorder=3)
+            ax.plot(xy[:, 0], xy[:, 1], color=c, lw=0.8, zorder=3)
+        if free is not None:
+            for line in free.fronts([t])[0]:
+                ax.plot(line[:, 0], line[:, 1], ":", color=c, lw=1.2, zorder=3.8)
+        ax.plot([], [], color=c, lw=1.6, label=f"t = {t:.3g}")
+    ax.plot(*result.start, marker="o", ms=7, mfc="white", mec="black", mew=1.5, zorder=5)
+    ax.legend(loc="upper left", fontsize=8, title="front (solid), without the obstacle (dotted)",
+              title_fontsize=8)
+    _frame(ax, grid)
+    if title:
+        ax.set_title(title, fontsize=10)
+    return ax
 
 
 @contextlib.contextmanager
