@@ -109,6 +109,12 @@ class Obstacle:
         """The boundary at time ``t``, (m, 2), closed."""
         return self.shape.outline(n) + self.position(float(t))
 
+    def cells(self, grid, t: float, margin: float = 0.0) -> np.ndarray:
+        """The grid cells inside the obstacle at time ``t``: a bool mask (ny, nx), True where
+        the cell centre is closer than ``margin`` (a length) to the region (0: inside it)."""
+        X, Y = np.meshgrid(grid.xc, grid.yc)
+        return self.signed_distance(X, Y, float(t)) < float(margin)
+
     def kernel(self):
         return self.shape.kernel()
 

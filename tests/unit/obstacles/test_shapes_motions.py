@@ -349,3 +349,20 @@ def test_cells_band_only():
         np.testing.assert_array_equal(mask_of(cells - GHOST), (d < margin) & band)
         cells, _ = oc.at(T, inband, band_only=False)
         np.testing.assert_array_equal(mask_of(cells - GHOST), d < margin)
+
+
+def test_obstacle_cells_on_the_grid():
+    # a disc of radius 0.3 centred on a cell corner of a 0.1 grid holds the centres at offsets
+    # (±0.05, ±0.05) 0.071, (±0.05, ±0.15) and (±0.15, ±0.05) 0.158, (±0.15, ±0.15) 0.212,
+    # (±0.05, ±0.25) and (±0.25, ±0.05) 0.255, (±0.15, ±0.25) and (±0.25, ±0.15) 0.292:
+    # 4 + 8 + 4 + 8 + 8 = 32 cells; moving at (1, 0)
+    grid = orc.Grid(x=(0, 2), y=(0, 1), shape=(20, 10))
+    ob = Obstacle(Circle(0.3), ConstantVelocity((0.5, 0.5), (1.0, 0.0)))
+    for t in (0.0, 0.5):
+        mask = ob.cells(grid, t)
+        assert mask.shape == (10, 20) and mask.sum() == 32
+        X, Y = np.meshgrid(grid.xc, grid.yc)
+        assert np.allclose(X[mask].mean(), 0.5 + t) and np.allclose(Y[mask].mean(), 0.5)
+    # with a margin of 0.06 those at (±0.25, ±0.25), (±0.05, ±0.35), (±0.35, ±0.05), 0.354, join
+    assert ob.cells(grid, 0.0, margin=0.02).sum() == 32
+    assert ob.cells(grid, 0.0, margin=0.06).sum() == 32 + 12
