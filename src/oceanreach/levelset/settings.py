@@ -49,6 +49,11 @@ class Settings:
         front (Eq. 9–11). The discrete front stops at those centres, so one cell keeps the front
         and its routes outside the exact region; 0 takes the region as it is (routes may then
         cut up to a cell into it).
+    keep_levels : bool or None
+        Keep the level set φ(x, t) at every step (float32, thinned to 1 GB at most) and
+        backtrack routes on its zero level instead of on the arrival-time field. None: only
+        among moving obstacles, where the reachable set is not monotone in time and the
+        arrival-time field no longer tells where the front was.
     """
 
     normal: NormalScheme = ENO2
@@ -60,6 +65,7 @@ class Settings:
     start_fraction: float = 0.05
     flow_tolerance: float = 1e-5
     obstacle_margin: float = 1.0
+    keep_levels: bool | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "normal", resolve("normal", self.normal))
@@ -80,6 +86,8 @@ class Settings:
         if not 0.0 <= float(self.obstacle_margin) <= 4.0:
             raise InvalidInput(f"Settings.obstacle_margin = {self.obstacle_margin!r}: must be in "
                                "[0, 4] cells")
+        if self.keep_levels not in (None, True, False):
+            raise InvalidInput(f"Settings.keep_levels = {self.keep_levels!r}: must be None, True or False")
         if not 0.0 < float(self.flow_tolerance) < 1.0:
             raise InvalidInput(f"Settings.flow_tolerance = {self.flow_tolerance!r}: must be in (0, 1)")
 

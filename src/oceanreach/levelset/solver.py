@@ -171,7 +171,10 @@ def reach(
     t = t0 + disc.tau
     level = buffers[0].copy()  # the level set at the time levels, for the records
     # among moving obstacles the routes need φ(x, t) itself (see levelset.history)
-    history = History((ny, nx)) if any(not getattr(o, "steady", False) for o in obstacles) else None
+    keep = settings.keep_levels
+    if keep is None:
+        keep = any(not getattr(o, "steady", False) for o in obstacles)
+    history = History((ny, nx)) if keep else None
     if history is not None:
         history.record(t, level)
     dt = time_step(t)

@@ -202,7 +202,8 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
               step: float | None = None) -> Route:
     """The time-optimal route from ``result.start`` to ``goal`` (Eq. 8)."""
     grid, flow, F, disc = result.grid, result.flow, result.speed, result.disc
-    levels = result.history is not None and result.rearrival is not None
+    # on the kept level sets when the solve kept them (among moving obstacles, or asked)
+    levels = result.history is not None
     if levels:
         field = _Levels(grid, result.history)
     else:

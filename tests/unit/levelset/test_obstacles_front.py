@@ -187,3 +187,23 @@ def test_routes_keep_clear_and_report_it():
         (c,) = r.clearances
         assert c.obstacle == "disc" and c.distance > 0.0
         assert r.summary()["clearances"][0]["clearance"] == c.distance
+
+
+def test_kept_level_sets():
+    g = grid(51)
+    assert orc.reach(STILL, g, start=tuple(S), goals=[(1.5, 0.5)], speed=1.0).history is None
+    res = orc.reach(STILL, g, start=tuple(S), goals=[(1.5, 0.5)], speed=1.0,
+                    settings=orc.Settings(keep_levels=True))
+    H = res.history
+    assert len(H) == res.stats["steps"] + 1 and H.times[0] == pytest.approx(res.disc.t0 + res.disc.tau)
+    # in still water φ is near the front the signed distance to the disc of radius F t (while
+    # the disc is inside the domain, t < 0.4): measured 0.081 cells at most within a cell of it
+    X, Y = np.meshgrid(g.xc, g.yc)
+    t = H.times[int(np.searchsorted(H.times, 0.38))]
+    phi = H.block(t, slice(None), slice(None))
+    d = np.hypot(X - S[0], Y - S[1]) - t
+    near = np.abs(d) < g.dx
+    assert near.sum() > 50
+    np.testing.assert_allclose(phi[near], d[near], rtol=0, atol=0.1 * g.dx)
+    with pytest.raises(orc.InvalidInput, match=r"Settings\.keep_levels = 'yes'"):
+        orc.Settings(keep_levels="yes")
