@@ -1,0 +1,351 @@
+"""Dynamic formation control (Section 4, Algorithm 1).
+
+1. The leader's time-optimal route (the core planner).
+2. Pattern-optimisation times ``T^1 < … < T^N = T_L*``: N equal intervals or given times
+   (Remark 5).
+3. For each interval and follower: its short-term reachability front from where it is at
+   ``T^i`` to ``T^{i+1}``. When the characteristics from its position do not fold, meet land,
+   an obstacle or the domain's edge within the interval they *are* the front, exactly (and each
+   ray the optimal segment to its end point); otherwise the level set is evolved on the part of
+   the grid the follower can reach in the interval (small and cheap) and the front is the zero
+   level of φ at ``T^{i+1}``.
+4. The pattern optimisation (Eq. 16–17) over the discretised fronts (:mod:`.search`).
+5. The followers' segments by backtracking from the chosen points; the routes are their
+   unions (Eq. 18).
+
+Infeasibility (Remark 8): when no combination of points keeps every pair of vehicles within
+``[d_min, d_max]`` (a narrow passage), the event is recorded with its time and place and, with
+``fallback="relax"``, the bounds are widened by a quarter at a time until a combination exists
+(the bounds used are recorded: they are never broken silently); ``fallback="error"`` raises
+:class:`FormationInfeasible` instead.
+"""
+
+from __future__ import annotations
+
+import itertools
+import time as _time
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from oceanreach.errors import InvalidInput, PlanningError
+from oceanreach.formation.scores import RegularPolygon
+from oceanreach.formation.search import search
+from oceanreach.grid import Grid
+from oceanreach.levelset.settings import Settings
+from oceanreach.levelset.solver import reach
+from oceanreach.levelset.start import StartFront, _rays, start_front
+from oceanreach.planning.backtrack import backtrack
+from oceanreach.planning.plan import plan
+from oceanreach.planning.route import Route
+
+__all__ = ["FormationInfeasible", "FormationResult", "Optimisation", "plan_formation"]
+
+
+class FormationInfeasible(PlanningError):
+    """No combination of reachable points satisfies the distance bounds (Remark 8)."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class Optimisation:
+    """One pattern optimisation at time ``t``: the leader's point, the chosen follower points,
+    their score, the search's size and time, and the bounds it needed."""
+
+    t: float
+    leader: tuple
+    points: np.ndarray
+    score: float
+    candidates: tuple
+    combinations: int
+    feasible: int
+    wall_s: float
+    fronts_wall_s: float
+    exact_fronts: int
+    d_min: float
+    d_max: float
+    relaxed: bool
+
+    def summary(self) -> dict:
+        return {"t": self.t, "leader": list(self.leader), "followers": self.points.tolist(),
+                "score": self.score, "candidates": list(self.candidates),
+                "combinations": self.combinations, "feasible_combinations": self.feasible,
+                "search_wall_s": self.wall_s, "fronts_wall_s": self.fronts_wall_s,
+                "fronts_by_characteristics": self.exact_fronts, "d_min": self.d_min,
+                "d_max": self.d_max, "relaxed": self.relaxed}
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class FormationResult:
+    """The group's routes (leader first, then the followers: the polygon's cyclic order), the
+    optimisations, and the score sampled finely along the mission."""
+
+    leader: Route
+    followers: list
+    optimisations: list
+    score: object
+    t: np.ndarray
+    gamma: np.ndarray
+    sides: np.ndarray  # (n_t, m): |p_{k+1} − p_k| in cyclic order
+    events: list = field(default_factory=list)
+    wall_s: float = 0.0
+
+    @property
+    def routes(self) -> list:
+        return [self.leader, *self.followers]
+
+    @property
+    def gamma_mean(self) -> float:
+        """Time mean of the score over the mission (trapezoidal)."""
+        span = self.t[-1] - self.t[0]
+        return float(np.trapezoid(self.gamma, self.t) / span) if span > 0 else float(self.gamma[0])
+
+    @property
+    def gamma_max(self) -> float:
+        return float(np.max(self.gamma))
+
+    def summary(self) -> dict:
+        return {
+            "gamma_mean": self.gamma_mean, "gamma_max": self.gamma_max,
+            "side_min": float(self.sides.min()), "side_mean": float(self.sides.mean()),
+            "side_max": float(self.sides.max()),
+            "optimisation_times": [o.t for o in self.optimisations],
+            "optimisations": [o.summary() for o in self.optimisations],
+            "infeasible": self.events, "wall_s": self.wall_s,
+        }
+
+
+def _resample(line: np.ndarray, spacing: float, closed: bool) -> np.ndarray:
+    """Points every ``spacing`` along a polyline (its vertices when they are closer)."""
+    pts = np.asarray(line, dtype=float)
+    if closed:
+        pts = np.vstack([pts, pts[:1]])
+    seg = np.hypot(*np.diff(pts, axis=0).T)
+    s = np.concatenate([[0.0], np.cumsum(seg)])
+    if s[-1] <= 0:
+        return pts[:1]
+    n = max(int(np.ceil(s[-1] / spacing)), 1)
+    q = np.linspace(0.0, s[-1], n, endpoint=not closed)
+    return np.stack([np.interp(q, s, pts[:, 0]), np.interp(q, s, pts[:, 1])], axis=1)
+
+
+def _subgrid(grid: Grid, centre, radius: float) -> Grid:
+    """The cells of ``grid`` within ``radius`` of ``centre`` (a box, at least 8 × 8 cells)."""
+    i0 = int(np.floor((centre[0] - radius - grid.x[0]) / grid.dx))
+    i1 = int(np.ceil((centre[0] + radius - grid.x[0]) / grid.dx))
+    j0 = int(np.floor((centre[1] - radius - grid.y[0]) / grid.dy))
+    j1 = int(np.ceil((centre[1] + radius - grid.y[0]) / grid.dy))
+    i0, j0 = max(i0, 0), max(j0, 0)
+    i1, j1 = min(max(i1, i0 + 8), grid.nx), min(max(j1, j0 + 8), grid.ny)
+    i0, j0 = max(min(i0, i1 - 8), 0), max(min(j0, j1 - 8), 0)
+    land = None if grid.land is None else grid.land[j0:j1, i0:i1]
+    return Grid(x=(grid.x[0] + i0 * grid.dx, grid.x[0] + i1 * grid.dx),
+                y=(grid.y[0] + j0 * grid.dy, grid.y[0] + j1 * grid.dy), shape=(i1 - i0, j1 - j0),
+                land=land)
+
+
+class _Front:
+    """A follower's short-term front from ``y`` at ``t0`` to ``t1`` and its optimal segments."""
+
+    def __init__(self, flow, grid, y, t0, t1, speed, settings, obstacles, spacing):
+        self.t0, self.t1 = t0, t1
+        h = max(grid.dx, grid.dy)
+        margin = settings.obstacle_margin * h
+        disc = start_front(flow, grid, y, speed, t0, speed * (t1 - t0), obstacles=obstacles,
+                           clearance=margin + h)
+        if abs(disc.tau - (t1 - t0)) <= 1e-9 * max(1.0, t1 - t0):
+            self.exact = True
+            self.disc = disc
+            self.points = _resample(disc.polygon, spacing, closed=True)
+            return
+        if speed * (t1 - t0) < 4.0 * h:
+            # too short an interval for the level set to resolve: the rays at t1, where they
+            # stay in the water and out of obstacles (they are exact up to the first contact)
+            times, xs, ps = _rays(flow, y, t0, t1 - t0, speed, 256, 24, 1e-3 * h, grid)
+            self.exact = True
+            self.disc = StartFront(start=tuple(map(float, y)), t0=t0, tau=t1 - t0, speed=speed,
+                                   times=times, xs=xs, ps=ps)
+            pts = _resample(self.disc.polygon, spacing, closed=True)
+            keep = np.array([grid.contains(px, py) and grid.is_water(px, py) for px, py in pts])
+            for ob in obstacles:
+                keep &= ob.signed_distance(pts[:, 0], pts[:, 1], t1) > margin
+            self.points = pts[keep]
+            return
+        self.exact = False
+        vmax = flow.max_speed(t0, t1)
+        vmax = 0.0 if vmax is None else float(vmax)
+        radius = (speed + vmax) * (t1 - t0) + (settings.band_width + 4) * h
+        sub = _subgrid(grid, y, radius)
+        self.result = reach(flow, sub, start=y, speed=speed, t0=t0, t_max=t1,
+                            settings=settings.replace(keep_levels=True), obstacles=obstacles)
+        import contourpy
+
+        phi = self.result.history.block(t1, slice(None), slice(None))
+        phi = np.where(np.isfinite(phi), phi, 1.0)
+        lines = contourpy.contour_generator(x=sub.xc, y=sub.yc, z=phi).lines(0.0)
+        pts = [_resample(np.asarray(line), spacing, closed=False) for line in lines if len(line) > 1]
+        pts = np.vstack(pts) if pts else np.zeros((0, 2))
+        if pts.shape[0]:
+            inside = np.array([sub.is_water(px, py) for px, py in pts])
+            pts = pts[inside]
+        self.points = pts
+
+    def segment(self, z, name: str) -> Route:
+        if self.exact:
+            t, xy, heading = self.disc.track(z)
+            return Route(t=t, xy=xy, heading=heading, speed=self.disc.speed, start=tuple(xy[0]),
+                         goal=tuple(map(float, z)), t0=self.t0, arrival_time=self.t1, name=name)
+        return backtrack(self.result, tuple(map(float, z)), self.t1, name=name)
+
+
+def _times(t0: float, t_arrival: float, N, times) -> np.ndarray:
+    if times is not None:
+        T = np.asarray(times, dtype=float).ravel()
+        if T.size < 1 or not np.isfinite(T).all():
+            raise InvalidInput(f"times = {times!r}: need one or more finite optimisation times")
+        if not (np.diff(T) > 0).all() or T[0] <= t0 or T[-1] > t_arrival + 1e-12:
+            raise InvalidInput(
+                f"times = {T.tolist()}: must increase, after the release t0 = {t0:g} and not after "
+                f"the leader's arrival {t_arrival:g}")
+        if T[-1] < t_arrival:
+            T = np.append(T, t_arrival)
+        return T
+    if isinstance(N, bool) or not isinstance(N, int | np.integer) or N < 1:
+        raise InvalidInput(f"N = {N!r}: need a whole number of intervals >= 1")
+    return t0 + (t_arrival - t0) * np.arange(1, N + 1) / N
+
+
+def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t0: float = 0.0,
+                   N: int | None = 3, times=None, score=None, d_min: float = 0.0,
+                   d_max: float = np.inf, fallback: str = "relax", settings=None, obstacles=(),
+                   spacing: float | None = None, samples_per_interval: int = 40) -> FormationResult:
+    """Algorithm 1: the leader's time-optimal route, and followers that keep the pattern.
+
+    Parameters
+    ----------
+    leader_start, leader_goal : (x, y)
+    followers : sequence of (x, y)
+        The followers' start points, in the polygon's cyclic order after the leader.
+    speed : float or sequence
+        Speed through the water, one for all or one per vehicle (leader first).
+    N : int, or ``times``
+        N equal intervals of the leader's mission, or the optimisation times themselves.
+    score : callable
+        ``score(P (..., m, 2)) -> (...)``; default :class:`RegularPolygon` (λ_side 1, λ_angle 0).
+    d_min, d_max : float
+        Bounds on the distance between every pair of vehicles at the optimisation times.
+    fallback : "relax" or "error"
+        What to do when no combination satisfies the bounds.
+    spacing : float
+        Spacing of the points of the discretised fronts; default a quarter of a cell.
+    """
+    wall0 = _time.perf_counter()
+    settings = Settings() if settings is None else (Settings.preset(settings) if isinstance(settings, str)
+                                                    else settings)
+    if fallback not in ("relax", "error"):
+        raise InvalidInput(f"fallback = {fallback!r}: choose 'relax' or 'error'")
+    followers = [grid.check_point(f"followers[{k}]", p) for k, p in enumerate(followers)]
+    if not followers:
+        raise InvalidInput("followers: need at least one follower start point")
+    m = len(followers) + 1
+    speeds = np.broadcast_to(np.asarray(speed, dtype=float), (m,)) if np.ndim(speed) == 0 else \
+        np.asarray(speed, dtype=float)
+    if speeds.shape != (m,):
+        raise InvalidInput(f"speed: one value or one per vehicle ({m}), got {np.shape(speed)}")
+    for k, F in enumerate(speeds):
+        if not (np.isfinite(F) and F > 0):
+            raise InvalidInput(f"speed[{k}] = {float(F)!r}: the vehicle speed must be a finite number > 0")
+    try:
+        d_min, d_max = float(d_min), float(d_max)
+    except (TypeError, ValueError):
+        raise InvalidInput(f"d_min, d_max = {d_min!r}, {d_max!r}: need numbers") from None
+    if not (0.0 <= d_min < d_max):
+        raise InvalidInput(f"d_min = {d_min!r}, d_max = {d_max!r}: need 0 <= d_min < d_max")
+    score = RegularPolygon() if score is None else score
+    if not callable(score):
+        raise InvalidInput(f"score = {score!r}: need a callable of the vertex positions")
+    h = min(grid.dx, grid.dy)
+    spacing = 0.25 * h if spacing is None else float(spacing)
+
+    leader = plan(flow, grid, start=leader_start, goal=leader_goal, speed=float(speeds[0]), t0=t0,
+                  settings=settings, obstacles=obstacles, name="leader", simulate=False)
+    T = _times(float(t0), leader.arrival_time, N, times)
+    where = [np.asarray(p, dtype=float) for p in followers]
+    segments = [[] for _ in followers]
+    optimisations, events = [], []
+    t_prev = float(t0)
+    for t_next in T:
+        w0 = _time.perf_counter()
+        fronts = [_Front(flow, grid, tuple(where[k]), t_prev, float(t_next), float(speeds[k + 1]),
+                         settings, obstacles, spacing) for k in range(len(followers))]
+        fronts_wall = _time.perf_counter() - w0
+        L = leader.position_at(float(t_next))
+        lo, hi, relaxed = d_min, d_max, False
+        # ties: within the score's resolution on fronts sampled every `spacing`, keep the
+        # formation's orientation (offsets from the leader) as it is
+        L_now = leader.position_at(t_prev)
+        keep = np.array([w - L_now for w in where])
+        size = float(np.mean(np.hypot(keep[:, 0], keep[:, 1])))
+        tie = 0.5 * spacing / size if size > 0 else 0.0
+
+        def run(lo, hi, L=L, fronts=fronts, keep=keep, tie=tie):
+            return search(score, L, [f.points for f in fronts], lo, hi, keep=keep, tie=tie)
+
+        res = run(lo, hi)
+        if res.points is None:
+            events.append({"t": float(t_next), "leader": [float(L[0]), float(L[1])],
+                           "d_min": d_min, "d_max": d_max,
+                           "candidates": list(res.candidates)})
+            if fallback == "error":
+                raise FormationInfeasible(
+                    f"at t = {t_next:g} (leader at ({L[0]:g}, {L[1]:g})) no reachable points keep "
+                    f"every pair of vehicles within [{d_min:g}, {d_max:g}] (candidates per follower "
+                    f"{list(res.candidates)}); widen the bounds, slow a follower, or use "
+                    "fallback='relax'")
+            for _ in range(40):
+                lo, hi, relaxed = lo * 0.8, hi * 1.25, True
+                res = run(lo, hi)
+                if res.points is not None:
+                    break
+            if res.points is None:
+                lo, hi = 0.0, np.inf
+                res = run(lo, hi)
+            if res.points is None:
+                raise FormationInfeasible(f"at t = {t_next:g} a follower's front is empty")
+            events[-1].update({"relaxed_d_min": lo, "relaxed_d_max": hi})
+        for k, f in enumerate(fronts):
+            seg = f.segment(res.points[k], name=f"follower-{k + 1}")
+            segments[k].append(seg)
+            where[k] = np.asarray(seg.xy[-1], dtype=float)
+        optimisations.append(Optimisation(
+            t=float(t_next), leader=(float(L[0]), float(L[1])), points=res.points, score=res.score,
+            candidates=res.candidates, combinations=res.combinations, feasible=res.feasible,
+            wall_s=res.wall_s, fronts_wall_s=fronts_wall, exact_fronts=sum(f.exact for f in fronts),
+            d_min=lo, d_max=hi, relaxed=relaxed))
+        t_prev = float(t_next)
+    routes = [_join(segs, followers[k], float(speeds[k + 1]), f"follower-{k + 1}", float(t0))
+              for k, segs in enumerate(segments)]
+    # the score along the whole mission, not only at the optimisation times
+    edges = np.concatenate([[float(t0)], T])
+    ts = np.unique(np.concatenate([np.linspace(a, b, samples_per_interval + 1)
+                                   for a, b in itertools.pairwise(edges)]))
+    P = np.stack([r.position_at(ts) for r in [leader, *routes]], axis=1)  # (n_t, m, 2)
+    gamma = np.asarray(score(P), dtype=float)
+    sides = np.linalg.norm(np.roll(P, -1, axis=1) - P, axis=-1)
+    return FormationResult(leader=leader, followers=routes, optimisations=optimisations, score=score,
+                           t=ts, gamma=gamma, sides=sides, events=events,
+                           wall_s=_time.perf_counter() - wall0)
+
+
+def _join(segments, start, speed, name, t0) -> Route:
+    """Eq. (18): a follower's route as the union of its segments."""
+    t = [segments[0].t]
+    xy = [segments[0].xy]
+    hd = [segments[0].heading]
+    for s in segments[1:]:
+        t.append(s.t[1:])
+        xy.append(s.xy[1:])
+        hd.append(s.heading[1:])
+    route = Route(t=np.concatenate(t), xy=np.concatenate(xy), heading=np.concatenate(hd),
+                  speed=speed, start=tuple(map(float, start)), goal=tuple(map(float, segments[-1].xy[-1])),
+                  t0=t0, arrival_time=float(segments[-1].arrival_time), name=name)
+    return replace(route, info={"segments": segments})

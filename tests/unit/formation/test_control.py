@@ -1,0 +1,93 @@
+"""Algorithm 1 end to end on problems with known answers."""
+
+import numpy as np
+import pytest
+
+import oceanreach as orc
+from oceanreach.formation import FormationInfeasible, RegularPolygon, plan_formation
+
+GRID = orc.Grid(x=(0, 1), y=(0, 1), shape=(128, 128))
+H = 1 / 128
+SIDE = 0.05
+LEADER = (0.2, 0.2)
+FOLLOWERS = [(0.25, 0.2), (0.225, 0.2 + SIDE * np.sqrt(3) / 2)]  # an equilateral triangle
+
+
+@pytest.fixture(scope="module")
+def uniform():
+    flow = orc.flows.Uniform(u=3.0, v=1.0)
+    return plan_formation(flow, GRID, leader_start=LEADER, leader_goal=(0.8, 0.8),
+                          followers=FOLLOWERS, speed=20.0, N=4, d_max=0.15)
+
+
+def test_in_a_uniform_current_the_formation_translates_rigidly(uniform):
+    """Every vehicle can keep its offset from the leader exactly (all move with the same velocity
+    F ĥ + V); the search finds that within the fronts' sampling (a quarter of a cell): measured
+    offsets within 0.33 cells, γ below 0.027 (its value for a side 0.07 cell off), at all times."""
+    g = uniform
+    offsets0 = np.array(FOLLOWERS) - np.array(LEADER)
+    for r, o0 in zip(g.followers, offsets0, strict=True):
+        off = r.position_at(g.t) - g.leader.position_at(g.t)
+        assert np.max(np.hypot(*(off - o0).T)) < 0.5 * H
+    assert g.gamma[0] < 1e-12 and g.gamma_max < 0.03
+    assert np.all(np.abs(g.sides - SIDE) < 0.5 * H)
+
+
+def test_routes_are_consistent(uniform):
+    g = uniform
+    assert [r.name for r in g.routes] == ["leader", "follower-1", "follower-2"]
+    assert len(g.optimisations) == 4
+    np.testing.assert_allclose([o.t for o in g.optimisations],
+                               g.leader.arrival_time * np.arange(1, 5) / 4, rtol=1e-12)
+    for r, start in zip(g.followers, FOLLOWERS, strict=True):
+        assert r.t[0] == 0.0 and r.t[-1] == pytest.approx(g.leader.arrival_time)
+        np.testing.assert_allclose(r.xy[0], start, atol=1e-12)
+        assert np.all(np.diff(r.t) > 0)
+        # the vehicle moves at F through the water along every segment (uniform current)
+        v = np.diff(r.xy, axis=0) / np.diff(r.t)[:, None] - np.array([3.0, 1.0])
+        assert np.all(np.abs(np.hypot(*v.T) - 20.0) < 0.02 * 20.0)
+    for o in g.optimisations:
+        P = np.vstack([o.leader, o.points])
+        d = [np.hypot(*(P[a] - P[b])) for a in range(3) for b in range(a + 1, 3)]
+        assert max(d) <= 0.15 and not o.relaxed
+        assert o.combinations == int(np.prod(o.candidates)) and o.feasible <= o.combinations
+    s = g.summary()
+    assert s["gamma_mean"] == pytest.approx(g.gamma_mean) and s["infeasible"] == []
+
+
+def test_an_unsatisfiable_bound_is_detected():
+    """d_max below the side the followers can reach in one interval: no combination exists."""
+    flow = orc.flows.Uniform(u=0.0, v=0.0)
+    kw = dict(leader_start=LEADER, leader_goal=(0.8, 0.8), speed=(20.0, 2.0, 2.0), N=3,
+              d_max=0.06)
+    with pytest.raises(FormationInfeasible, match=r"at t = .* no reachable points keep every pair"):
+        plan_formation(flow, GRID, followers=FOLLOWERS, fallback="error", **kw)
+    g = plan_formation(flow, GRID, followers=FOLLOWERS, **kw)
+    assert g.events and g.events[0]["d_max"] == 0.06 and g.events[0]["relaxed_d_max"] > 0.06
+    assert g.optimisations[0].relaxed
+
+
+@pytest.mark.parametrize(("kw", "message"), [
+    ({"N": 0}, "N = 0: need a whole number"),
+    ({"N": None, "times": [0.02, 0.01]}, "times = .*must increase"),
+    ({"speed": -1.0}, r"speed\[0\] = -1.0"),
+    ({"fallback": "ignore"}, "fallback = 'ignore'"),
+    ({"d_min": 0.2, "d_max": 0.1}, "need 0 <= d_min < d_max"),
+    ({"followers": [(2.0, 0.5)]}, r"followers\[0\]"),
+])
+def test_bad_input(kw, message):
+    args = dict(leader_start=LEADER, leader_goal=(0.8, 0.8), followers=FOLLOWERS, speed=20.0, N=3)
+    args.update(kw)
+    with pytest.raises(orc.InvalidInput, match=message):
+        plan_formation(orc.flows.Uniform(), GRID, **args)
+
+
+def test_score_is_pluggable():
+    from oceanreach.formation import FixedOffsets
+
+    flow = orc.flows.Uniform(u=0.0, v=2.0)
+    offsets = np.array(FOLLOWERS) - np.array(LEADER)
+    g = plan_formation(flow, GRID, leader_start=LEADER, leader_goal=(0.8, 0.5), followers=FOLLOWERS,
+                       speed=20.0, N=3, score=FixedOffsets(offsets))
+    assert g.gamma_max < 0.5 * H / SIDE  # offsets kept to half a cell
+    assert isinstance(g.score, FixedOffsets) and not isinstance(g.score, RegularPolygon)

@@ -1,0 +1,108 @@
+"""Score functions (Eq. 13–15) and the exhaustive pattern search (Eq. 16–17)."""
+
+import itertools
+
+import numpy as np
+import pytest
+
+from oceanreach.errors import InvalidInput
+from oceanreach.formation import FixedOffsets, RegularPolygon, gamma_angle, gamma_side, search
+
+RNG = np.random.default_rng(7)
+
+
+def regular(m, radius=1.0, angle=0.0, centre=(0.0, 0.0)):
+    a = angle + 2 * np.pi * np.arange(m) / m
+    return np.stack([centre[0] + radius * np.cos(a), centre[1] + radius * np.sin(a)], axis=1)
+
+
+@pytest.mark.parametrize("m", [3, 4, 5, 6])
+def test_regular_polygons_score_zero(m):
+    shapes = zip(RNG.uniform(0.1, 5, 20), RNG.uniform(0, 6, 20), RNG.uniform(-3, 3, (20, 2)), strict=True)
+    P = np.stack([regular(m, r, a, c) for r, a, c in shapes])
+    assert np.all(gamma_side(P) < 1e-12) and np.all(gamma_angle(P) < 1e-12)
+    assert np.all(RegularPolygon(1.0, 0.5)(P) < 1e-12)
+
+
+def test_scores_lie_in_zero_one():
+    P = RNG.uniform(-1, 1, (5000, 4, 2))
+    for g in (gamma_side(P), gamma_angle(P), RegularPolygon(0.7, 0.9)(P)):
+        assert np.all((g >= 0) & (g <= 1)) and g.max() > 0.5
+
+
+@pytest.mark.parametrize("eps", [1e-1, 1e-2, 1e-4])
+def test_degenerate_polygons_score_near_one(eps):
+    # one side shrinking: sides 1, eps, sqrt(1 + eps²); the differences of consecutive sides are
+    # 1 − eps and sqrt(1 + eps²) − eps (the larger): γ_side = 1 − eps / sqrt(1 + eps²)
+    tri = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, eps]])
+    assert gamma_side(tri) == pytest.approx(1 - eps / np.hypot(1, eps), rel=1e-12)
+    # a squeezed rhombus: centroid distances 1, eps, 1, eps: γ_angle = 1 − eps (sides all equal)
+    rh = np.array([[1.0, 0.0], [0.0, eps], [-1.0, 0.0], [0.0, -eps]])
+    assert gamma_angle(rh) == pytest.approx(1 - eps, rel=1e-12)
+    assert gamma_side(rh) < 1e-12  # why λ_angle > 0 is needed for four vehicles (Remark 6)
+
+
+def test_fixed_offsets():
+    score = FixedOffsets([(0.0, 1.0), (0.0, -1.0)])  # a line abreast
+    P = np.array([[2.0, 3.0], [2.0, 4.0], [2.0, 2.0]])
+    assert score(P) == 0.0
+    P[1, 0] += 0.5
+    assert score(P) == pytest.approx(0.5)
+    with pytest.raises(InvalidInput, match="FixedOffsets"):
+        FixedOffsets([(0.0, 0.0)])
+
+
+def brute(score, L, fronts, d_min, d_max):
+    best, arg = np.inf, None
+    for combo in itertools.product(*fronts):
+        V = np.vstack([L, *combo])
+        d = [np.hypot(*(V[a] - V[b])) for a in range(len(V)) for b in range(a + 1, len(V))]
+        if min(d) < d_min or max(d) > d_max:
+            continue
+        g = float(score(V[None])[0])
+        if g < best:
+            best, arg = g, np.array(combo)
+    return best, arg
+
+
+@pytest.mark.parametrize("nf", [1, 2, 3])
+def test_search_is_the_brute_force_optimum(nf):
+    score = RegularPolygon(1.0, 0.5)
+    L = np.array([0.0, 0.0])
+    fronts = [RNG.uniform(-1, 1, (int(RNG.integers(5, 12)), 2)) for _ in range(nf)]
+    for d_min, d_max in ((0.0, np.inf), (0.2, 1.2)):
+        res = search(score, L, fronts, d_min, d_max)
+        want, arg = brute(score, L, fronts, d_min, d_max)
+        assert res.score == pytest.approx(want, abs=1e-15)
+        np.testing.assert_array_equal(res.points, arg)
+        assert res.combinations == int(np.prod(res.candidates))
+
+
+def test_pruning_does_not_change_the_optimum_when_the_bounds_do_not_bind():
+    score = RegularPolygon()
+    L = np.zeros(2)
+    fronts = [RNG.uniform(-1, 1, (30, 2)) for _ in range(3)]
+    free = search(score, L, fronts)
+    loose = search(score, L, fronts, 0.0, 2 * np.sqrt(8))  # larger than any distance here
+    np.testing.assert_array_equal(free.points, loose.points)
+    assert free.score == loose.score
+
+
+def test_no_feasible_combination():
+    res = search(RegularPolygon(), np.zeros(2), [np.array([[5.0, 0.0]]), np.array([[0.0, 5.0]])],
+                 0.0, 1.0)
+    assert res.points is None and res.candidates == (0, 0)
+
+
+def test_ties_keep_the_orientation():
+    # two followers on circles around their spots: an exactly regular triangle exists at the
+    # present orientation and at its mirror image; the present one is chosen
+    score = RegularPolygon()
+    L = np.zeros(2)
+    tri = regular(3, 1.0, 0.0)[1:] - regular(3, 1.0, 0.0)[0]  # offsets of a unit-side triangle
+    mirror = tri * np.array([1.0, -1.0])
+    fronts = [np.array([tri[0], mirror[0]]), np.array([mirror[1], tri[1]])]
+    res = search(score, L, fronts, keep=tri, tie=1e-9)
+    np.testing.assert_allclose(res.points, tri)
+    res = search(score, L, fronts, keep=mirror, tie=1e-9)
+    np.testing.assert_allclose(res.points, mirror)
