@@ -30,7 +30,7 @@ import numpy as np
 
 from oceanreach.errors import InvalidInput, PlanningError
 from oceanreach.formation.scores import RegularPolygon
-from oceanreach.formation.search import search
+from oceanreach.formation.search import search, search_regular
 from oceanreach.grid import Grid
 from oceanreach.levelset.settings import Settings
 from oceanreach.levelset.solver import reach
@@ -150,9 +150,14 @@ class _Front:
         self.t0, self.t1 = t0, t1
         h = max(grid.dx, grid.dy)
         margin = settings.obstacle_margin * h
+        vmax = flow.max_speed(t0, t1)
+        vmax = 0.0 if vmax is None else float(vmax)
+        reach_r = (speed + vmax) * (t1 - t0)
+        inside = (grid.x[0] + 2 * h < y[0] - reach_r and y[0] + reach_r < grid.x[1] - 2 * h
+                  and grid.y[0] + 2 * h < y[1] - reach_r and y[1] + reach_r < grid.y[1] - 2 * h)
         disc = start_front(flow, grid, y, speed, t0, speed * (t1 - t0), obstacles=obstacles,
-                           clearance=margin + h)
-        if abs(disc.tau - (t1 - t0)) <= 1e-9 * max(1.0, t1 - t0):
+                           clearance=margin + h) if inside else None
+        if disc is not None and abs(disc.tau - (t1 - t0)) <= 1e-9 * max(1.0, t1 - t0):
             self.exact = True
             self.disc = disc
             self.points = _resample(disc.polygon, spacing, closed=True)
@@ -171,8 +176,6 @@ class _Front:
             self.points = pts[keep]
             return
         self.exact = False
-        vmax = flow.max_speed(t0, t1)
-        vmax = 0.0 if vmax is None else float(vmax)
         radius = (speed + vmax) * (t1 - t0) + (settings.band_width + 4) * h
         sub = _subgrid(grid, y, radius)
         self.result = reach(flow, sub, start=y, speed=speed, t0=t0, t_max=t1,
@@ -265,6 +268,7 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
         raise InvalidInput(f"score = {score!r}: need a callable of the vertex positions")
     h = min(grid.dx, grid.dy)
     spacing = 0.25 * h if spacing is None else float(spacing)
+    finder = search_regular if isinstance(score, RegularPolygon) else search
 
     leader = plan(flow, grid, start=leader_start, goal=leader_goal, speed=float(speeds[0]), t0=t0,
                   settings=settings, obstacles=obstacles, name="leader", simulate=False)
@@ -288,7 +292,7 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
         tie = 0.5 * spacing / size if size > 0 else 0.0
 
         def run(lo, hi, L=L, fronts=fronts, keep=keep, tie=tie):
-            return search(score, L, [f.points for f in fronts], lo, hi, keep=keep, tie=tie)
+            return finder(score, L, [f.points for f in fronts], lo, hi, keep=keep, tie=tie)
 
         res = run(lo, hi)
         if res.points is None:

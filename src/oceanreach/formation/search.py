@@ -12,9 +12,10 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 
+import numba as nb
 import numpy as np
 
-__all__ = ["SearchResult", "search"]
+__all__ = ["SearchResult", "search", "search_regular"]
 
 #: combinations scored per vectorised block
 BLOCK = 1_000_000
@@ -103,3 +104,135 @@ def search(score, leader, fronts, d_min: float = 0.0, d_max: float = np.inf, *, 
         best = float(np.asarray(score(V[None]), dtype=float)[0])
     return SearchResult(points=best_pts, score=best, candidates=counts, combinations=total,
                         feasible=feasible, wall_s=time.perf_counter() - wall0)
+
+
+# ----------------------------------------------------------------------------- compiled path
+@nb.njit(cache=True, nogil=True)
+def _gamma(V, ls, la):
+    # RegularPolygon's γ of the vertices V (m, 2): the same formulas as scores.gamma_side/angle
+    m = V.shape[0]
+    out = 0.0
+    if ls > 0.0:
+        dmax = 0.0
+        prev = -1.0
+        num = 0.0
+        for k in range(m):
+            j = (k + 1) % m
+            d = np.hypot(V[j, 0] - V[k, 0], V[j, 1] - V[k, 1])
+            if d > dmax:
+                dmax = d
+            if k > 0:
+                num = max(num, abs(d - prev))
+            prev = d
+        out = max(out, ls * (num / dmax if dmax > 0.0 else 1.0))
+    if la > 0.0:
+        cx = 0.0
+        cy = 0.0
+        for k in range(m):
+            cx += V[k, 0]
+            cy += V[k, 1]
+        cx /= m
+        cy /= m
+        rmax = 0.0
+        num = 0.0
+        prev = -1.0
+        for k in range(m):
+            r = np.hypot(V[k, 0] - cx, V[k, 1] - cy)
+            if r > rmax:
+                rmax = r
+            if k > 0:
+                num = max(num, abs(r - prev))
+            prev = r
+        out = max(out, la * (num / rmax if rmax > 0.0 else 1.0))
+    return out
+
+
+@nb.njit(cache=True, nogil=True, parallel=True)
+def _scan(L, pts, start, count, d_min, d_max, ls, la, best_in, tie, keep, use_keep):
+    """Every combination (one point per follower; ``pts[start[k]:start[k]+count[k]]`` are
+    follower k's), pair bounds applied. Pass 1 (``use_keep`` False): the least γ and its
+    combination. Pass 2: among combinations with γ ≤ best_in + tie, the one whose offsets from
+    the leader differ least from ``keep``. Returns (value, indices, feasible count)."""
+    nf = count.shape[0]
+    n0 = count[0]
+    rest = 1
+    for k in range(1, nf):
+        rest *= count[k]
+    vals = np.full(n0, np.inf)
+    args = np.zeros((n0, nf), dtype=np.int64)
+    feas = np.zeros(n0, dtype=np.int64)
+    for a in nb.prange(n0):
+        V = np.empty((nf + 1, 2))
+        V[0, 0] = L[0]
+        V[0, 1] = L[1]
+        V[1, 0] = pts[start[0] + a, 0]
+        V[1, 1] = pts[start[0] + a, 1]
+        idx = np.zeros(nf, dtype=np.int64)
+        idx[0] = a
+        for r in range(rest):
+            q = r
+            for k in range(nf - 1, 0, -1):
+                idx[k] = q % count[k]
+                q //= count[k]
+                V[k + 1, 0] = pts[start[k] + idx[k], 0]
+                V[k + 1, 1] = pts[start[k] + idx[k], 1]
+            ok = True
+            for i in range(1, nf + 1):
+                for j in range(i + 1, nf + 1):
+                    d = np.hypot(V[i, 0] - V[j, 0], V[i, 1] - V[j, 1])
+                    if d < d_min or d > d_max:
+                        ok = False
+                        break
+                if not ok:
+                    break
+            if not ok:
+                continue
+            feas[a] += 1
+            g = _gamma(V, ls, la)
+            if use_keep:
+                if g > best_in + tie:
+                    continue
+                c = 0.0
+                for k in range(nf):
+                    c += np.hypot(V[k + 1, 0] - L[0] - keep[k, 0], V[k + 1, 1] - L[1] - keep[k, 1])
+                g = c
+            if g < vals[a]:
+                vals[a] = g
+                for k in range(nf):
+                    args[a, k] = idx[k]
+    a = int(np.argmin(vals))
+    return vals[a], args[a], int(feas.sum())
+
+
+def search_regular(score, leader, fronts, d_min=0.0, d_max=np.inf, *, keep=None, tie=0.0):
+    """:func:`search` for :class:`~oceanreach.formation.scores.RegularPolygon`, compiled (the
+    same result; tens of nanoseconds per combination)."""
+    wall0 = time.perf_counter()
+    L = np.asarray(leader, dtype=float).reshape(2)
+    cand = []
+    for f in fronts:
+        f = np.asarray(f, dtype=float).reshape(-1, 2)
+        d = np.hypot(f[:, 0] - L[0], f[:, 1] - L[1])
+        cand.append(f[(d >= d_min) & (d <= d_max)])
+    counts = tuple(int(c.shape[0]) for c in cand)
+    total = int(np.prod(counts, dtype=np.int64)) if cand else 0
+    if not cand or min(counts) == 0:
+        return SearchResult(points=None, score=np.inf, candidates=counts, combinations=0,
+                            feasible=0, wall_s=time.perf_counter() - wall0)
+    pts = np.vstack(cand)
+    count = np.array(counts, dtype=np.int64)
+    start = np.concatenate([[0], np.cumsum(count)[:-1]]).astype(np.int64)
+    ls, la = float(score.lambda_side), float(score.lambda_angle)
+    ref = np.zeros((len(cand), 2)) if keep is None else np.asarray(keep, dtype=float).reshape(-1, 2)
+    best, arg, feasible = _scan(L, pts, start, count, float(d_min), float(d_max), ls, la, 0.0, 0.0,
+                                ref, False)
+    if not np.isfinite(best):
+        return SearchResult(points=None, score=np.inf, candidates=counts, combinations=total,
+                            feasible=0, wall_s=time.perf_counter() - wall0)
+    if keep is not None and tie > 0.0:
+        _, arg, _ = _scan(L, pts, start, count, float(d_min), float(d_max), ls, la, best, tie, ref,
+                          True)
+    P = np.array([cand[k][arg[k]] for k in range(len(cand))])
+    g = float(np.asarray(score(np.vstack([L[None], P])[None]))[0])
+    return SearchResult(points=P, score=g, candidates=counts, combinations=total, feasible=feasible,
+                        wall_s=time.perf_counter() - wall0)

@@ -120,6 +120,8 @@ def _velocity_and_jacobian(flow: Flow, x: np.ndarray, t: float, delta: float, gr
     M = x.shape[0]
     offs = np.array([[0.0, 0.0], [delta, 0.0], [-delta, 0.0], [0.0, delta], [0.0, -delta]])
     pts = (x[None, :, :] + offs[:, None, :]).reshape(-1, 2)
+    # a ray that leaves the domain sees the current at its edge (such a front is not used)
+    pts = np.stack([np.clip(pts[:, 0], grid.x[0], grid.x[1]), np.clip(pts[:, 1], grid.y[0], grid.y[1])], 1)
     u, v = flow.velocity(pts[:, 0], pts[:, 1], t)
     u = np.asarray(u, dtype=float).reshape(5, M)
     v = np.asarray(v, dtype=float).reshape(5, M)

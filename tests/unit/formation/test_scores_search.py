@@ -106,3 +106,19 @@ def test_ties_keep_the_orientation():
     np.testing.assert_allclose(res.points, tri)
     res = search(score, L, fronts, keep=mirror, tie=1e-9)
     np.testing.assert_allclose(res.points, mirror)
+
+
+@pytest.mark.parametrize("nf", [1, 2, 3])
+def test_compiled_search_is_the_same(nf):
+    from oceanreach.formation.search import search_regular
+
+    score = RegularPolygon(1.0, 0.5)
+    L = np.array([0.1, -0.2])
+    fronts = [RNG.uniform(-1, 1, (int(RNG.integers(8, 30)), 2)) for _ in range(nf)]
+    keep = RNG.uniform(-1, 1, (nf, 2))
+    for d_min, d_max in ((0.0, np.inf), (0.2, 1.2)):
+        for kw in ({}, {"keep": keep, "tie": 0.05}):
+            a = search(score, L, fronts, d_min, d_max, **kw)
+            b = search_regular(score, L, fronts, d_min, d_max, **kw)
+            np.testing.assert_array_equal(a.points, b.points)
+            assert a.score == b.score and a.feasible == b.feasible and a.candidates == b.candidates
