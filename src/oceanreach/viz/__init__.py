@@ -4,6 +4,7 @@ Import it explicitly (``from oceanreach import viz``); the core package never im
 planning works without a plotting backend.
 """
 
+from oceanreach.viz.formation import plot_formation
 from oceanreach.viz.obstacles import plot_avoidance, plot_wrapping, save_animation
 from oceanreach.viz.plan import plot_plan, save_figure
 from oceanreach.viz.plots import (
@@ -21,6 +22,7 @@ __all__ = [
     "plot_arrival_time",
     "plot_avoidance",
     "plot_flow",
+    "plot_formation",
     "plot_fronts",
     "plot_land",
     "plot_obstacles",
