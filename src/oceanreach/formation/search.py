@@ -25,7 +25,8 @@ BLOCK = 1_000_000
 class SearchResult:
     """The best combination (``points`` (n_f, 2), ``score``), or ``points`` None when no
     combination satisfies the bounds; ``candidates`` per follower after the leader-distance
-    pruning, ``combinations`` enumerated, ``feasible`` combinations scored, wall time."""
+    pruning, ``combinations`` their product, ``feasible`` the combinations within the bounds
+    that were scored (the compiled search's branch and bound skips some), wall time."""
 
     points: np.ndarray | None
     score: float
@@ -152,13 +153,21 @@ def _scan(L, pts, start, count, d_min, d_max, ls, la, best_in, tie, keep, use_ke
     """Every combination (one point per follower; ``pts[start[k]:start[k]+count[k]]`` are
     follower k's), pair bounds applied. Pass 1 (``use_keep`` False): the least γ and its
     combination. Pass 2: among combinations with γ ≤ best_in + tie, the one whose offsets from
-    the leader differ least from ``keep``. Returns (value, indices, feasible count)."""
+    the leader differ least from ``keep``. Returns (value, indices, feasible count).
+
+    Branch and bound on the first two followers: every side is at most ``d_max``, so
+    ``γ ≥ λ_side |d(L, z1) − d(z1, z2)| / d_max``; pairs (z1, z2) whose bound already exceeds
+    the best γ found (pass 1) or best_in + tie (pass 2) are not extended. The optimum is the
+    same; the ``feasible`` count then counts only the combinations scored."""
     nf = count.shape[0]
     n0 = count[0]
+    n1 = count[1] if nf > 1 else 1
     rest = 1
-    for k in range(1, nf):
+    for k in range(2, nf):
         rest *= count[k]
+    bound = ls > 0.0 and nf > 1 and np.isfinite(d_max)
     vals = np.full(n0, np.inf)
+    gbest = np.full(n0, np.inf)
     args = np.zeros((n0, nf), dtype=np.int64)
     feas = np.zeros(n0, dtype=np.int64)
     for a in nb.prange(n0):
@@ -167,39 +176,55 @@ def _scan(L, pts, start, count, d_min, d_max, ls, la, best_in, tie, keep, use_ke
         V[0, 1] = L[1]
         V[1, 0] = pts[start[0] + a, 0]
         V[1, 1] = pts[start[0] + a, 1]
+        dL1 = np.hypot(V[1, 0] - L[0], V[1, 1] - L[1])
         idx = np.zeros(nf, dtype=np.int64)
         idx[0] = a
-        for r in range(rest):
-            q = r
-            for k in range(nf - 1, 0, -1):
-                idx[k] = q % count[k]
-                q //= count[k]
-                V[k + 1, 0] = pts[start[k] + idx[k], 0]
-                V[k + 1, 1] = pts[start[k] + idx[k], 1]
-            ok = True
-            for i in range(1, nf + 1):
-                for j in range(i + 1, nf + 1):
-                    d = np.hypot(V[i, 0] - V[j, 0], V[i, 1] - V[j, 1])
-                    if d < d_min or d > d_max:
-                        ok = False
+        for b in range(n1):
+            if nf > 1:
+                idx[1] = b
+                V[2, 0] = pts[start[1] + b, 0]
+                V[2, 1] = pts[start[1] + b, 1]
+                d12 = np.hypot(V[2, 0] - V[1, 0], V[2, 1] - V[1, 1])
+                if d12 < d_min or d12 > d_max:
+                    continue
+                if bound:
+                    lb = ls * abs(dL1 - d12) / d_max
+                    limit = best_in + tie if use_keep else gbest[a]
+                    if lb > limit:
+                        continue
+            for r in range(rest):
+                q = r
+                for k in range(nf - 1, 1, -1):
+                    idx[k] = q % count[k]
+                    q //= count[k]
+                    V[k + 1, 0] = pts[start[k] + idx[k], 0]
+                    V[k + 1, 1] = pts[start[k] + idx[k], 1]
+                ok = True
+                for i in range(1, nf + 1):
+                    for j in range(max(i + 1, 3), nf + 1):
+                        d = np.hypot(V[i, 0] - V[j, 0], V[i, 1] - V[j, 1])
+                        if d < d_min or d > d_max:
+                            ok = False
+                            break
+                    if not ok:
                         break
                 if not ok:
-                    break
-            if not ok:
-                continue
-            feas[a] += 1
-            g = _gamma(V, ls, la)
-            if use_keep:
-                if g > best_in + tie:
                     continue
-                c = 0.0
-                for k in range(nf):
-                    c += np.hypot(V[k + 1, 0] - L[0] - keep[k, 0], V[k + 1, 1] - L[1] - keep[k, 1])
-                g = c
-            if g < vals[a]:
-                vals[a] = g
-                for k in range(nf):
-                    args[a, k] = idx[k]
+                feas[a] += 1
+                g = _gamma(V, ls, la)
+                if g < gbest[a]:
+                    gbest[a] = g
+                if use_keep:
+                    if g > best_in + tie:
+                        continue
+                    c = 0.0
+                    for k in range(nf):
+                        c += np.hypot(V[k + 1, 0] - L[0] - keep[k, 0], V[k + 1, 1] - L[1] - keep[k, 1])
+                    g = c
+                if g < vals[a]:
+                    vals[a] = g
+                    for k in range(nf):
+                        args[a, k] = idx[k]
     a = int(np.argmin(vals))
     return vals[a], args[a], int(feas.sum())
 

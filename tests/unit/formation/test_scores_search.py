@@ -121,4 +121,5 @@ def test_compiled_search_is_the_same(nf):
             a = search(score, L, fronts, d_min, d_max, **kw)
             b = search_regular(score, L, fronts, d_min, d_max, **kw)
             np.testing.assert_array_equal(a.points, b.points)
-            assert a.score == b.score and a.feasible == b.feasible and a.candidates == b.candidates
+            assert a.score == b.score and a.candidates == b.candidates
+            assert b.feasible <= a.feasible  # branch and bound scores fewer
