@@ -8,10 +8,11 @@
 """
 
 from oceanreach.formation.control import FormationInfeasible, FormationResult, Optimisation, plan_formation
+from oceanreach.formation.local import local_formation
 from oceanreach.formation.scores import FixedOffsets, RegularPolygon, gamma_angle, gamma_side
 from oceanreach.formation.search import SearchResult, search
 
 __all__ = [
     "FixedOffsets", "FormationInfeasible", "FormationResult", "Optimisation", "RegularPolygon",
-    "SearchResult", "gamma_angle", "gamma_side", "plan_formation", "search",
+    "SearchResult", "gamma_angle", "gamma_side", "local_formation", "plan_formation", "search",
 ]

@@ -30,7 +30,7 @@ import numpy as np
 
 from oceanreach.errors import InvalidInput, PlanningError
 from oceanreach.formation.scores import RegularPolygon
-from oceanreach.formation.search import search, search_regular
+from oceanreach.formation.search import search, search_centre, search_regular
 from oceanreach.grid import Grid
 from oceanreach.levelset.settings import Settings
 from oceanreach.levelset.solver import reach
@@ -64,6 +64,7 @@ class Optimisation:
     d_min: float
     d_max: float
     relaxed: bool
+    fronts: tuple = ()  # the discretised fronts searched, one (n, 2) array per follower
 
     def summary(self) -> dict:
         return {"t": self.t, "leader": list(self.leader), "followers": self.points.tolist(),
@@ -220,7 +221,8 @@ def _times(t0: float, t_arrival: float, N, times) -> np.ndarray:
 def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t0: float = 0.0,
                    N: int | None = 3, times=None, score=None, d_min: float = 0.0,
                    d_max: float = np.inf, fallback: str = "relax", settings=None, obstacles=(),
-                   spacing: float | None = None, samples_per_interval: int = 40) -> FormationResult:
+                   spacing: float | None = None, samples_per_interval: int = 40,
+                   reference: str = "leader") -> FormationResult:
     """Algorithm 1: the leader's time-optimal route, and followers that keep the pattern.
 
     Parameters
@@ -240,6 +242,12 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
         What to do when no combination satisfies the bounds.
     spacing : float
         Spacing of the points of the discretised fronts; default a quarter of a cell.
+    reference : "leader" or "centre"
+        "centre" (Remark 1): the time-optimal route is planned for the group's centre of mass
+        (from the centroid of all starts to ``leader_goal``), every vehicle — the first one
+        included — gets a short-term front, and the search picks the most regular polygon whose
+        centroid is within two front spacings of the centre's point (``d_min``/``d_max`` then
+        also bound each vehicle's distance from the centre). Vectorised, not compiled: slower.
     """
     wall0 = _time.perf_counter()
     settings = Settings() if settings is None else (Settings.preset(settings) if isinstance(settings, str)
@@ -270,8 +278,22 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
     spacing = 0.25 * h if spacing is None else float(spacing)
     finder = search_regular if isinstance(score, RegularPolygon) else search
 
-    leader = plan(flow, grid, start=leader_start, goal=leader_goal, speed=float(speeds[0]), t0=t0,
-                  settings=settings, obstacles=obstacles, name="leader", simulate=False)
+    if reference not in ("leader", "centre"):
+        raise InvalidInput(f"reference = {reference!r}: choose 'leader' or 'centre'")
+    leader_start = grid.check_point("leader_start", leader_start)
+    if reference == "centre":
+        # every vehicle is searched; the reference point is the centre's
+        followers = [leader_start, *followers]
+        speeds = np.concatenate([speeds[:1], speeds])
+        centroid = tuple(np.mean(np.array(followers), axis=0))
+        leader = plan(flow, grid, start=centroid, goal=leader_goal, speed=float(speeds[0]), t0=t0,
+                      settings=settings, obstacles=obstacles, name="centre", simulate=False)
+
+        def finder(score, C, fronts, lo, hi, keep=None, tie=0.0, tol=2.0 * spacing):
+            return search_centre(score, C, fronts, lo, hi, tol=tol, keep=keep, tie=tie)
+    else:
+        leader = plan(flow, grid, start=leader_start, goal=leader_goal, speed=float(speeds[0]),
+                      t0=t0, settings=settings, obstacles=obstacles, name="leader", simulate=False)
     T = _times(float(t0), leader.arrival_time, N, times)
     where = [np.asarray(p, dtype=float) for p in followers]
     segments = [[] for _ in followers]
@@ -324,10 +346,16 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
             t=float(t_next), leader=(float(L[0]), float(L[1])), points=res.points, score=res.score,
             candidates=res.candidates, combinations=res.combinations, feasible=res.feasible,
             wall_s=res.wall_s, fronts_wall_s=fronts_wall, exact_fronts=sum(f.exact for f in fronts),
-            d_min=lo, d_max=hi, relaxed=relaxed))
+            d_min=lo, d_max=hi, relaxed=relaxed, fronts=tuple(f.points for f in fronts)))
         t_prev = float(t_next)
     routes = [_join(segs, followers[k], float(speeds[k + 1]), f"follower-{k + 1}", float(t0))
               for k, segs in enumerate(segments)]
+    if reference == "centre":
+        # the first vehicle is the 'leader' of the polygon's order; the centre's route is kept
+        centre = leader
+        leader = replace(routes[0], name="leader", info={**routes[0].info, "centre": centre})
+        routes = [replace(r, name=f"follower-{k}") for k, r in enumerate(routes[1:], start=1)]
+
     # the score along the whole mission, not only at the optimisation times
     edges = np.concatenate([[float(t0)], T])
     ts = np.unique(np.concatenate([np.linspace(a, b, samples_per_interval + 1)

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numba as nb
 import numpy as np
 
-__all__ = ["SearchResult", "search", "search_regular"]
+__all__ = ["SearchResult", "search", "search_centre", "search_regular"]
 
 #: combinations scored per vectorised block
 BLOCK = 1_000_000
@@ -261,3 +261,51 @@ def search_regular(score, leader, fronts, d_min=0.0, d_max=np.inf, *, keep=None,
     g = float(np.asarray(score(np.vstack([L[None], P])[None]))[0])
     return SearchResult(points=P, score=g, candidates=counts, combinations=total, feasible=feasible,
                         wall_s=time.perf_counter() - wall0)
+
+
+def search_centre(score, centre, fronts, d_min=0.0, d_max=np.inf, *, tol, keep=None, tie=0.0):
+    """The search of Remark 1: every vehicle's point is free, and the polygon's centroid must be
+    within ``tol`` of ``centre``. For each combination of the first n − 1 vehicles the last
+    one's point must lie within ``n·tol`` of ``n·centre − Σ z``; the nearest such point of its
+    front is taken (a k-d tree), so the search grows as the product of n − 1 fronts only.
+    ``d_min``/``d_max`` bound the distance of each vehicle from the centre and of every pair."""
+    from scipy.spatial import cKDTree
+
+    wall0 = time.perf_counter()
+    C = np.asarray(centre, dtype=float).reshape(2)
+    cand = []
+    for f in fronts:
+        f = np.asarray(f, dtype=float).reshape(-1, 2)
+        d = np.hypot(f[:, 0] - C[0], f[:, 1] - C[1])
+        cand.append(f[(d >= d_min) & (d <= d_max)])
+    counts = tuple(int(c.shape[0]) for c in cand)
+    n = len(cand)
+    if n < 2 or min(counts) == 0:
+        return SearchResult(points=None, score=np.inf, candidates=counts, combinations=0, feasible=0,
+                            wall_s=time.perf_counter() - wall0)
+    tree = cKDTree(cand[-1])
+    idx = np.indices(counts[:-1]).reshape(n - 1, -1)
+    P = np.stack([cand[k][idx[k]] for k in range(n - 1)], axis=1)  # (C, n-1, 2)
+    need = n * C - P.sum(axis=1)
+    dist, j = tree.query(need, distance_upper_bound=n * tol)
+    ok = np.isfinite(dist)
+    P = np.concatenate([P[ok], cand[-1][j[ok]][:, None, :]], axis=1)  # (C', n, 2)
+    good = np.ones(P.shape[0], dtype=bool)
+    for a in range(n):
+        for b in range(a + 1, n):
+            d = np.hypot(P[:, a, 0] - P[:, b, 0], P[:, a, 1] - P[:, b, 1])
+            good &= (d >= d_min) & (d <= d_max)
+    P = P[good]
+    total = int(np.prod(counts, dtype=np.int64))
+    if P.shape[0] == 0:
+        return SearchResult(points=None, score=np.inf, candidates=counts, combinations=total, feasible=0,
+                            wall_s=time.perf_counter() - wall0)
+    g = np.asarray(score(P), dtype=float)
+    k = int(np.argmin(g))
+    best = float(g[k])
+    if keep is not None and tie > 0.0:
+        near = g <= best + tie
+        c = np.sum(np.linalg.norm(P[near] - C - np.asarray(keep, dtype=float), axis=-1), axis=-1)
+        k = int(np.flatnonzero(near)[int(np.argmin(c))])
+    return SearchResult(points=P[k].copy(), score=float(g[k]), candidates=counts, combinations=total,
+                        feasible=int(P.shape[0]), wall_s=time.perf_counter() - wall0)

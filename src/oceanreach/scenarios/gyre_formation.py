@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from oceanreach.formation import RegularPolygon, plan_formation
+from oceanreach.formation import RegularPolygon, local_formation, plan_formation
 from oceanreach.grid import Grid
 from oceanreach.io.outputs import write_routes_csv, write_summary
 from oceanreach.levelset.settings import Settings
@@ -41,6 +41,7 @@ def _parameters(lambda_angle: float) -> dict:
         "model_n": 64,
         "plan_n": 128,            # planning grid cells per side
         "preset": "default",
+        "baseline": True,         # also run the local predictor-corrector scheme (Appendix B)
         "figure": True,
     }
 
@@ -60,13 +61,22 @@ def _runner(name: str, followers):
                                score=score, d_min=p["d_min"], d_max=p["d_max"],
                                settings=Settings.preset(p["preset"]))
         write_routes_csv(out / "routes.csv", group.routes)
+        baseline = None
+        if p["baseline"]:
+            local = local_formation(flow, grid, starts=[LEADER, *followers], goal=p["goal"],
+                                    speed=p["speed"], t0=p["release"], score=score,
+                                    settings=Settings.preset(p["preset"]))
+            baseline = {"scheme": "local predictor-corrector about the centre of mass (Appendix B)",
+                        "gamma_mean": local.gamma_mean, "gamma_max": local.gamma_max,
+                        "side_min": float(local.sides.min()), "side_max": float(local.sides.max()),
+                        "centre_duration": float(local.leader.arrival_time - p["release"])}
         sel = ds.sel(time=slice(p["release"] - 1e-9, group.leader.arrival_time + 1e-3))
         first = ds.sel(time=p["release"], method="nearest")
         summary = write_summary(
             out / "summary.json", scenario=name,
             units={"length": "nondimensional (basin side)", "time": "nondimensional",
                    "speed": "nondimensional", "heading": "radians counter-clockwise from +x"},
-            routes=group.routes, parameters=p, formation=group.summary(),
+            routes=group.routes, parameters=p, formation=group.summary(), baseline=baseline,
             flow={"max_speed_at_release": float(np.nanmax(np.hypot(first.u, first.v))),
                   "max_speed_mission": float(np.nanmax(np.hypot(sel.u, sel.v))),
                   "cache_key": ds.attrs.get("cache_key")},
@@ -81,7 +91,9 @@ def _runner(name: str, followers):
         if not quiet:
             print(f"{name}: leader T* = {group.leader.duration:.4f}; γ mean {group.gamma_mean:.3f}, "
                   f"max {group.gamma_max:.3f}; sides {group.sides.min():.3f}–{group.sides.max():.3f}; "
-                  f"{len(group.events)} infeasible optimisations; {group.wall_s:.1f} s; wrote {out}/")
+                  f"{len(group.events)} infeasible optimisations; {group.wall_s:.1f} s"
+                  + (f"; local baseline γ mean {baseline['gamma_mean']:.3f}" if baseline else "")
+                  + f"; wrote {out}/")
         return summary
 
     return run

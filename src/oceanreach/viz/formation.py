@@ -26,14 +26,18 @@ def plot_formation(result, flow, grid, t_flow=None, title=None):
                 label=r.name)
         ax.plot(*r.xy[0], "o", ms=5, mfc="white", mec=c, zorder=5)
     for o in result.optimisations:
+        for k, f in enumerate(o.fronts):  # the followers' short-term fronts searched
+            if len(f):
+                c = ROUTE_COLORS[(k + 1) % len(ROUTE_COLORS)]
+                ax.plot(f[:, 0], f[:, 1], ".", ms=0.8, color=c, alpha=0.7, zorder=3.8)
         P = np.vstack([o.leader, o.points, o.leader])
         ax.plot(P[:, 0], P[:, 1], color="black", lw=0.7, zorder=4.5)
         ax.plot(o.points[:, 0], o.points[:, 1], "*", ms=7, color="black", zorder=5)
     ax.plot(*result.leader.goal, marker="*", ms=14, mfc=ROUTE_COLORS[0], mec="black", zorder=6)
     ax.legend(loc="lower right", fontsize=8)
     _frame(ax, grid)
-    ax.set_title("(a) routes over the current speed at release; polygons at the optimisation "
-                 "times", fontsize=9)
+    ax.set_title("(a) routes over the current speed at release; followers' fronts (dots) and "
+                 "polygons at the optimisation times", fontsize=9)
     bx = fig.add_subplot(gs[0, 1])
     bx.plot(result.t, result.gamma, color="black", lw=1.2)
     for o in result.optimisations:

@@ -94,3 +94,33 @@ def test_score_is_pluggable():
                        speed=20.0, N=3, score=FixedOffsets(offsets))
     assert g.gamma_max < 0.5 * H / SIDE  # offsets kept to half a cell
     assert isinstance(g.score, FixedOffsets) and not isinstance(g.score, RegularPolygon)
+
+
+def test_local_baseline_keeps_the_pattern_in_a_uniform_current():
+    """Appendix B's scheme: in a uniform current every vehicle meets the same current, so the
+    predictor (the centre's heading) lands exactly where the vehicle should be: the pattern is
+    kept to round-off."""
+    from oceanreach.formation import local_formation
+
+    flow = orc.flows.Uniform(u=3.0, v=1.0)
+    g = local_formation(flow, GRID, starts=[LEADER, *FOLLOWERS], goal=(0.8, 0.8), speed=20.0)
+    assert g.gamma_max < 1e-6
+    np.testing.assert_allclose(g.sides, SIDE, atol=1e-6)
+    centre = g.leader.info["centre"]
+    assert g.leader.arrival_time == pytest.approx(centre.arrival_time)
+
+
+def test_centre_of_mass_reference():
+    """Remark 1 in a uniform current: the centroid follows the centre's optimal route and the
+    triangle is kept (every vehicle moves with the same velocity). With the centroid pinned to
+    two front spacings the search has fewer combinations to choose from: measured γ ≤ 0.038."""
+    flow = orc.flows.Uniform(u=3.0, v=1.0)
+    g = plan_formation(flow, GRID, leader_start=LEADER, leader_goal=(0.8, 0.8), followers=FOLLOWERS,
+                       speed=20.0, N=3, reference="centre")
+    centre = g.leader.info["centre"]
+    P = np.stack([r.position_at(g.t) for r in g.routes], axis=1)
+    miss = np.hypot(*(P.mean(axis=1) - centre.position_at(g.t)).T)
+    assert np.max(miss) < 2 * 0.25 * H + 1e-12  # within the search's tolerance, two spacings
+    assert g.gamma_max < 0.05
+    assert [r.name for r in g.routes] == ["leader", "follower-1", "follower-2"]
+    np.testing.assert_allclose(g.leader.xy[0], LEADER, atol=1e-12)
