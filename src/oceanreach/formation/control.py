@@ -36,7 +36,7 @@ from oceanreach.levelset.settings import Settings
 from oceanreach.levelset.solver import reach
 from oceanreach.levelset.start import StartFront, _rays, start_front
 from oceanreach.planning.backtrack import backtrack
-from oceanreach.planning.plan import plan
+from oceanreach.planning.plan import check_clearance, plan
 from oceanreach.planning.route import Route
 
 __all__ = ["FormationInfeasible", "FormationResult", "Optimisation", "plan_formation"]
@@ -340,6 +340,8 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
             events[-1].update({"relaxed_d_min": lo, "relaxed_d_max": hi})
         for k, f in enumerate(fronts):
             seg = f.segment(res.points[k], name=f"follower-{k + 1}")
+            if obstacles:  # every segment is checked against every obstacle (loudly)
+                seg = replace(seg, clearances=check_clearance(seg, obstacles, grid))
             segments[k].append(seg)
             where[k] = np.asarray(seg.xy[-1], dtype=float)
         optimisations.append(Optimisation(
@@ -377,7 +379,11 @@ def _join(segments, start, speed, name, t0) -> Route:
         t.append(s.t[1:])
         xy.append(s.xy[1:])
         hd.append(s.heading[1:])
+    clear = ()
+    if segments[0].clearances:
+        clear = tuple(min((s.clearances[j] for s in segments), key=lambda c: c.distance)
+                      for j in range(len(segments[0].clearances)))
     route = Route(t=np.concatenate(t), xy=np.concatenate(xy), heading=np.concatenate(hd),
                   speed=speed, start=tuple(map(float, start)), goal=tuple(map(float, segments[-1].xy[-1])),
-                  t0=t0, arrival_time=float(segments[-1].arrival_time), name=name)
+                  t0=t0, arrival_time=float(segments[-1].arrival_time), name=name, clearances=clear)
     return replace(route, info={"segments": segments})

@@ -124,3 +124,39 @@ def test_centre_of_mass_reference():
     assert g.gamma_max < 0.05
     assert [r.name for r in g.routes] == ["leader", "follower-1", "follower-2"]
     np.testing.assert_allclose(g.leader.xy[0], LEADER, atol=1e-12)
+
+
+def test_a_narrow_passage_is_detected():
+    """Remark 8: land everywhere between x = 0.35 and 0.65 but a channel 0.04 wide. With every
+    pair of vehicles 0.05 to 0.09 apart, three vehicles cannot be in the channel together: when
+    the leader is in its middle the two followers would have to be within 0.09 of it along a
+    0.04-wide strip, hence both behind it or both ahead (then closer than 0.05 to each other)
+    or on either side (then more than 0.09 apart)."""
+    grid = GRID.with_land(lambda X, Y: (X > 0.35) & (X < 0.65) & (np.abs(Y - 0.5) > 0.02))
+    still = orc.flows.Uniform(u=0.0, v=0.0)
+    kw = dict(leader_start=(0.2, 0.5), leader_goal=(0.8, 0.5),
+              followers=[(0.17, 0.5 - 0.025), (0.17, 0.5 + 0.025)], speed=1.0, N=10,
+              d_min=0.05, d_max=0.09)
+    with pytest.raises(FormationInfeasible, match=r"no reachable points keep every pair of vehicles "
+                                                  r"within \[0.05, 0.09\]"):
+        plan_formation(still, grid, fallback="error", **kw)
+    g = plan_formation(still, grid, **kw)
+    inside = [e for e in g.events if 0.35 < e["leader"][0] < 0.65]
+    assert inside and all(e["relaxed_d_max"] > 0.09 or e["relaxed_d_min"] < 0.05 for e in g.events)
+    assert all(o.relaxed for o in g.optimisations if 0.4 < o.leader[0] < 0.6)
+    for r in g.routes:  # the group still goes through, in water
+        assert all(grid.is_water(x, y) for x, y in r.xy)
+
+
+def test_obstacles_apply_to_every_front():
+    """A fixed disc right on the followers' way: every follower segment keeps clear of it."""
+    from oceanreach.obstacles import circle
+
+    disc = circle((0.45, 0.3), 0.05, name="disc")
+    g = plan_formation(orc.flows.Uniform(u=0.0, v=0.0), GRID, leader_start=LEADER,
+                       leader_goal=(0.8, 0.5), followers=FOLLOWERS, speed=20.0, N=5, d_max=0.3,
+                       obstacles=[disc])
+    for r in g.routes:
+        (c,) = r.clearances
+        assert c.distance > 0.0
+    assert min(np.min(disc.signed_distance(r.xy[:, 0], r.xy[:, 1], 0.0)) for r in g.routes) > 0.0
