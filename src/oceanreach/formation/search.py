@@ -36,6 +36,18 @@ class SearchResult:
     wall_s: float
 
 
+def _pruned(centre, fronts, d_min, d_max):
+    """Each front's points within [d_min, d_max] of ``centre`` (the leader, or the group's
+    centre), and their counts."""
+    C = np.asarray(centre, dtype=float).reshape(2)
+    cand = []
+    for f in fronts:
+        f = np.asarray(f, dtype=float).reshape(-1, 2)
+        d = np.hypot(f[:, 0] - C[0], f[:, 1] - C[1])
+        cand.append(f[(d >= d_min) & (d <= d_max)])
+    return C, cand, tuple(int(c.shape[0]) for c in cand)
+
+
 def _blocks(L, cand, d_min, d_max):
     # the combinations in vectorised blocks, follower-pair bounds applied: (C, nf, 2) arrays
     counts = [c.shape[0] for c in cand]
@@ -67,13 +79,7 @@ def search(score, leader, fronts, d_min: float = 0.0, d_max: float = np.inf, *, 
     one whose offsets change least (the formation is not turned for nothing).
     """
     wall0 = time.perf_counter()
-    L = np.asarray(leader, dtype=float).reshape(2)
-    cand = []
-    for f in fronts:
-        f = np.asarray(f, dtype=float).reshape(-1, 2)
-        d = np.hypot(f[:, 0] - L[0], f[:, 1] - L[1])
-        cand.append(f[(d >= d_min) & (d <= d_max)])
-    counts = tuple(int(c.shape[0]) for c in cand)
+    L, cand, counts = _pruned(leader, fronts, d_min, d_max)
     nf = len(cand)
     total = int(np.prod(counts, dtype=np.int64)) if nf else 0
     if nf == 0 or min(counts) == 0:
@@ -233,13 +239,7 @@ def search_regular(score, leader, fronts, d_min=0.0, d_max=np.inf, *, keep=None,
     """:func:`search` for :class:`~oceanreach.formation.scores.RegularPolygon`, compiled (the
     same result; tens of nanoseconds per combination)."""
     wall0 = time.perf_counter()
-    L = np.asarray(leader, dtype=float).reshape(2)
-    cand = []
-    for f in fronts:
-        f = np.asarray(f, dtype=float).reshape(-1, 2)
-        d = np.hypot(f[:, 0] - L[0], f[:, 1] - L[1])
-        cand.append(f[(d >= d_min) & (d <= d_max)])
-    counts = tuple(int(c.shape[0]) for c in cand)
+    L, cand, counts = _pruned(leader, fronts, d_min, d_max)
     total = int(np.prod(counts, dtype=np.int64)) if cand else 0
     if not cand or min(counts) == 0:
         return SearchResult(points=None, score=np.inf, candidates=counts, combinations=0,
@@ -272,13 +272,7 @@ def search_centre(score, centre, fronts, d_min=0.0, d_max=np.inf, *, tol, keep=N
     from scipy.spatial import cKDTree
 
     wall0 = time.perf_counter()
-    C = np.asarray(centre, dtype=float).reshape(2)
-    cand = []
-    for f in fronts:
-        f = np.asarray(f, dtype=float).reshape(-1, 2)
-        d = np.hypot(f[:, 0] - C[0], f[:, 1] - C[1])
-        cand.append(f[(d >= d_min) & (d <= d_max)])
-    counts = tuple(int(c.shape[0]) for c in cand)
+    C, cand, counts = _pruned(centre, fronts, d_min, d_max)
     n = len(cand)
     if n < 2 or min(counts) == 0:
         return SearchResult(points=None, score=np.inf, candidates=counts, combinations=0, feasible=0,

@@ -240,7 +240,7 @@ def interpolate_faces(stack_u, stack_v, slots, weights, uf, vf, spans):
 
 # --------------------------------------------------------------------------- bookkeeping
 @_pjit
-def record_arrival(prev, mid, ahead, theta, arrival, rearrival, spans, t, dt):
+def record_arrival(prev, mid, ahead, theta, arrival, spans, t, dt):
     """The level set at ``t + dt``, ``prev ← mid + θ (ahead − mid)``, and the first time each
     band cell's φ becomes ≤ 0, linear in time inside the step.
 
@@ -248,8 +248,6 @@ def record_arrival(prev, mid, ahead, theta, arrival, rearrival, spans, t, dt):
     of ``dt/2 + dt_next/2`` later; the state at ``t + dt`` lies ``θ = dt / (dt + dt_next)`` of
     the way (normal motion changes φ linearly in time where φ is a distance). ``prev`` holds the
     state at ``t`` on entry. ``arrival`` is unpadded (ny, nx), NaN where not reached yet.
-    ``rearrival`` takes the latest time a cell already reached is reached again after having
-    been unreached (a moving obstacle swept over it); entries equal to +inf are not updated.
     """
     g = GHOST
     for k in nb.prange(spans.shape[0]):
@@ -258,12 +256,9 @@ def record_arrival(prev, mid, ahead, theta, arrival, rearrival, spans, t, dt):
             p0 = prev[J, I]
             p1 = mid[J, I] + theta * (ahead[J, I] - mid[J, I])
             prev[J, I] = p1
-            if p1 <= 0.0:
-                if np.isnan(arrival[J - g, I - g]):
-                    frac = p0 / (p0 - p1) if p0 > 0.0 else 0.0
-                    arrival[J - g, I - g] = t + dt * frac
-                elif p0 > 0.0 and rearrival[J - g, I - g] != np.inf:
-                    rearrival[J - g, I - g] = t + dt * p0 / (p0 - p1)
+            if p1 <= 0.0 and np.isnan(arrival[J - g, I - g]):
+                frac = p0 / (p0 - p1) if p0 > 0.0 else 0.0
+                arrival[J - g, I - g] = t + dt * frac
 
 
 @_jit

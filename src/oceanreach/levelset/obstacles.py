@@ -162,29 +162,19 @@ def advect_cells(src, base, out, cells, info, h, idx, idy, a, b):
 
 
 @_jit
-def hold_arrival(arrival, rearrival, cells, saved):
-    """Keep the listed (covered) cells from being recorded as reached in this step: unreached
-    entries of ``arrival`` become −inf, and ``rearrival`` entries are saved and set to +inf."""
+def hold_arrival(arrival, cells, value):
+    """Keep the listed (covered) cells from being recorded as reached in this step: their
+    unreached (NaN) entries become ``value`` (−inf) before the record, and back to NaN after
+    (``value`` NaN)."""
     g = K.GHOST
     for m in range(cells.shape[0]):
         j = cells[m, 0] - g
         i = cells[m, 1] - g
-        if np.isnan(arrival[j, i]):
-            arrival[j, i] = -np.inf
-        saved[m] = rearrival[j, i]
-        rearrival[j, i] = np.inf
-
-
-@_jit
-def release_arrival(arrival, rearrival, cells, saved):
-    """Undo :func:`hold_arrival`."""
-    g = K.GHOST
-    for m in range(cells.shape[0]):
-        j = cells[m, 0] - g
-        i = cells[m, 1] - g
-        if arrival[j, i] == -np.inf:
-            arrival[j, i] = np.nan
-        rearrival[j, i] = saved[m]
+        if np.isnan(value):
+            if arrival[j, i] == -np.inf:
+                arrival[j, i] = np.nan
+        elif np.isnan(arrival[j, i]):
+            arrival[j, i] = value
 
 
 @_jit

@@ -24,9 +24,6 @@ class ReachResult:
     t0: float
     t_end: float
     arrival: np.ndarray  # (ny, nx), NaN where never reached
-    # (ny, nx): the latest time a cell was reached again after a moving obstacle had swept
-    # over it (NaN elsewhere); None when that never happened
-    rearrival: np.ndarray | None = None
     goals: list
     goal_times: list
     disc: StartFront  # the exact small-time front the solve started from

@@ -133,7 +133,6 @@ def reach(
     dist = np.full(water.shape, np.inf)
 
     arrival = np.full((ny, nx), np.nan)
-    rearrival = np.full((ny, nx), np.nan)  # reached again after an obstacle swept over
     inside = (phi0 <= 0.0) & grid.water
     X, Y = np.meshgrid(grid.xc, grid.yc)
     arrival[inside] = disc.arrival(X[inside], Y[inside])
@@ -206,7 +205,7 @@ def reach(
         # a region reached long ago)
         frozen, frozen_info = packed.at(t + dt, inband, band_only=False)
         cur, edge_min = advance(buffers, cur, level, spans, edges, uf, vf, sampler.stack_u,
-                                sampler.stack_v, slots, weights, arrival, rearrival, goal_xy, goal_phi,
+                                sampler.stack_v, slots, weights, arrival, goal_xy, goal_phi,
                                 goal_time, geom, t, dt, dt_next, F, kind, stage_a, stage_b,
                                 carried, carried_vel, frozen, frozen_info)
         cell_steps += band_cells
@@ -236,7 +235,6 @@ def reach(
     wall = _time.perf_counter() - wall0
     result = ReachResult(
         grid=grid, flow=flow, start=start, speed=F, t0=t0, t_end=t, arrival=arrival,
-        rearrival=rearrival if np.isfinite(rearrival).any() else None,
         goals=list(goals), goal_times=[float(v) for v in goal_time], disc=disc,
         settings=settings, obstacles=tuple(obstacles), history=history,
         stats={

@@ -91,7 +91,7 @@ def first_half_step(buffers, cur, spans, dt, speed, dx, dy, kind, stage_a, stage
 
 @_jit
 def advance(buffers, cur, level, spans, edges, uf, vf, stack_u, stack_v, slots, weights, arrival,
-            rearrival, goals, goal_phi, goal_time, geom, t, dt, dt_next, speed, kind, stage_a, stage_b,
+            goals, goal_phi, goal_time, geom, t, dt, dt_next, speed, kind, stage_a, stage_b,
             carried, carried_vel, frozen, frozen_info):
     """Advance ``Q = buffers[cur]`` by a step ``dt`` (the next one being ``dt_next``) and the
     level set at the time levels, ``level``, from ``t`` to ``t + dt``.
@@ -114,12 +114,11 @@ def advance(buffers, cur, level, spans, edges, uf, vf, stack_u, stack_v, slots, 
     q = _normal_substep(kind, buffers, r, r, spans, 0.5 * (dt + dt_next), speed, idx, idy,
                         stage_a, stage_b, frozen, frozen_info)
     theta = dt / (dt + dt_next) if dt + dt_next > 0.0 else 1.0
-    saved = np.empty(frozen.shape[0])
     if frozen.shape[0] > 0:
-        O.hold_arrival(arrival, rearrival, frozen, saved)
-    K.record_arrival(level, buffers[r], buffers[q], theta, arrival, rearrival, spans, t, dt)
+        O.hold_arrival(arrival, frozen, -np.inf)
+    K.record_arrival(level, buffers[r], buffers[q], theta, arrival, spans, t, dt)
     if frozen.shape[0] > 0:
-        O.release_arrival(arrival, rearrival, frozen, saved)
+        O.hold_arrival(arrival, frozen, np.nan)
     for k in range(goals.shape[0]):
         if not np.isnan(goal_time[k]):
             continue

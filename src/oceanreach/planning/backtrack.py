@@ -101,6 +101,19 @@ def _out_of_obstacles(obstacles, p: np.ndarray, t: float, clearance: float) -> n
     return p
 
 
+def _bilinear(fields, j, i, tx, ty):
+    # bilinear values of cell-centred fields from cell (j, i) at fractions (tx, ty), weighting
+    # the finite corners only
+    w = np.array([(1 - tx) * (1 - ty), tx * (1 - ty), (1 - tx) * ty, tx * ty])
+    out = []
+    for f in fields:
+        v = np.array([f[j, i], f[j, i + 1], f[j + 1, i], f[j + 1, i + 1]])
+        ok = np.isfinite(v)
+        ws = w[ok].sum()
+        out.append(float(np.dot(w[ok], v[ok]) / ws) if ws > 1e-12 else np.nan)
+    return out
+
+
 class _Field:
     """Bilinear interpolation of cell-centred fields that ignores NaN corners."""
 
@@ -114,15 +127,7 @@ class _Field:
         fy = np.clip((y - g.y[0]) / g.dy - 0.5, 0.0, g.ny - 1.0)
         i = min(int(fx), g.nx - 2)
         j = min(int(fy), g.ny - 2)
-        tx, ty = fx - i, fy - j
-        w = np.array([(1 - tx) * (1 - ty), tx * (1 - ty), (1 - tx) * ty, tx * ty])
-        out = []
-        for f in self.fields:
-            v = np.array([f[j, i], f[j, i + 1], f[j + 1, i], f[j + 1, i + 1]])
-            ok = np.isfinite(v)
-            ws = w[ok].sum()
-            out.append(float(np.dot(w[ok], v[ok]) / ws) if ws > 1e-12 else np.nan)
-        return out
+        return _bilinear(self.fields, j, i, fx - i, fy - j)
 
 
 class _Levels:
@@ -145,16 +150,7 @@ class _Levels:
         P = self.history.block(s, slice(j0, min(j + 3, g.ny)), slice(i0, min(i + 3, g.nx)))
         gx = _axis_gradient(P, 1, g.dx)
         gy = _axis_gradient(P, 0, g.dy)
-        tx, ty = fx - i, fy - j
-        w = np.array([(1 - tx) * (1 - ty), tx * (1 - ty), (1 - tx) * ty, tx * ty])
-        jj, ii = j - j0, i - i0
-        out = []
-        for f in (P, gx, gy):
-            v = np.array([f[jj, ii], f[jj, ii + 1], f[jj + 1, ii], f[jj + 1, ii + 1]])
-            ok = np.isfinite(v)
-            ws = w[ok].sum()
-            out.append(float(np.dot(w[ok], v[ok]) / ws) if ws > 1e-12 else np.nan)
-        return out
+        return _bilinear((P, gx, gy), j - j0, i - i0, fx - i, fy - j)
 
 
 class _Untimed:
