@@ -20,7 +20,18 @@ import numpy as np
 import oceanreach as orc
 from oceanreach.ocean import cached_run, strait, to_flow
 from oceanreach.ocean.strait import StraitSetup, strait_grid
-from oceanreach.scenarios.strait_obstacles import GOALS, PARAMETERS, obstacles
+from oceanreach.scenarios import load
+from oceanreach.scenarios.build import obstacles as spec_obstacles
+
+SPEC = load("strait-obstacles")[0]
+GOALS = [v.goal for v in SPEC.vehicles]
+PARAMETERS = {"start": SPEC.vehicles[0].start, "speed": SPEC.vehicles[0].speed,
+              "release": SPEC.vehicles[0].release, "t_max": SPEC.planning.t_max,
+              "save_every": SPEC.flow.save_every, **SPEC.flow.parameters}
+
+
+def obstacles(_params):
+    return spec_obstacles(SPEC)
 
 
 def solve(flow, grid, obs, repeat):

@@ -15,7 +15,12 @@ import matplotlib.pyplot as plt
 import oceanreach as orc
 from oceanreach.formation import RegularPolygon, local_formation, plan_formation
 from oceanreach.ocean import cached_run, double_gyre, to_flow
-from oceanreach.scenarios.gyre_formation import LEADER, SQUARE, TRIANGLE
+from oceanreach.scenarios import load
+
+_TRI, _SQ = load("gyre-triangle")[0].formations[0], load("gyre-square")[0].formations[0]
+LEADER = _TRI.leader.start
+TRIANGLE = [m.start for m in _TRI.followers]
+SQUARE = [m.start for m in _SQ.followers]
 
 
 def main() -> None:

@@ -10,11 +10,11 @@ from oceanreach.cli.main import main
 
 @pytest.fixture(scope="module", params=["gyre-triangle", "gyre-square"])
 def run(request, tmp_path_factory):
-    out = tmp_path_factory.mktemp(request.param)
+    out = tmp_path_factory.mktemp(request.param) / "out"
     mp = pytest.MonkeyPatch()
     mp.setenv("OCEANREACH_CACHE", str(tmp_path_factory.mktemp("cache")))
     try:
-        code = main(["run", request.param, "--out", str(out), "--quiet", "--set", "plan_n=64",
+        code = main(["run", request.param, "--out", str(out), "--quiet", "--set", "domain.cells=[64, 64]",
                      "--set", "N=3"])
     finally:
         mp.undo()
@@ -25,9 +25,13 @@ def test_outputs(run):
     name, code, out = run
     assert code == 0
     s = json.loads((out / "summary.json").read_text())
-    f = s["formation"]
+    (f,) = s["formations"]
     m = 3 if name == "gyre-triangle" else 4
-    assert [v["name"] for v in s["vehicles"]] == ["leader"] + [f"follower-{k}" for k in range(1, m)]
+    group = name.split("-")[1]
+    assert [v["name"] for v in s["vehicles"]] == [f"{group}/leader"] + [f"{group}/follower-{k}"
+                                                                        for k in range(1, m)]
+    assert f["vehicles"] == [v["name"] for v in s["vehicles"]]
+    assert f["baseline"]["gamma_mean"] >= 0.0
     assert len(f["optimisations"]) == 3 and f["infeasible"] == []
     assert 0.0 <= f["gamma_mean"] <= f["gamma_max"] <= 1.0
     for o in f["optimisations"]:  # every pair within d_max at the optimisation times
@@ -36,5 +40,5 @@ def test_outputs(run):
         assert max(d) <= 0.15
     with (out / "routes.csv").open() as fh:
         rows = list(csv.DictReader(fh))
-    assert rows[0]["vehicle"] == "leader"
+    assert rows[0]["vehicle"] == f"{group}/leader"
     assert (out / "formation.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

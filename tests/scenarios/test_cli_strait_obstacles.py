@@ -11,14 +11,14 @@ from oceanreach.cli.main import main
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
-    out = tmp_path_factory.mktemp("strait")
+    out = tmp_path_factory.mktemp("strait") / "out"
     cache = tmp_path_factory.mktemp("cache")
     mp = pytest.MonkeyPatch()
     mp.setenv("OCEANREACH_CACHE", str(cache))
     try:
         code = main(["run", "strait-obstacles", "--out", str(out), "--quiet", "--set", "n=24",
-                     "--set", "release=2.0", "--set", "t_max=5.0", "--set", "simulate=false",
-                     "--set", "frames=4"])
+                     "--set", "vehicles[*].release=2.0", "--set", "t_max=5.0", "--set", "t_end=5.0",
+                     "--set", "simulate=false", "--set", "frames=4"])
     finally:
         mp.undo()
     return code, out
@@ -39,7 +39,7 @@ def test_outputs(run):
     assert names == reached | {n + "-blind" for n in reached}
     assert (out / "routes.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert (out / "routes.gif").read_bytes()[:6] in (b"GIF89a", b"GIF87a")
-    assert not list(out.glob(".*"))  # no temporary file left behind
+    assert not list(out.glob(".*")) and not list(out.parent.glob(".*"))  # nothing temporary left
 
 
 def test_avoiding_routes_keep_clear_and_are_not_faster(run):

@@ -1,74 +1,232 @@
 """The ``oceanreach`` command line.
 
-Exit codes: 0 done, 2 bad input, 1 failure.
+Exit codes: 0 done, 2 bad input (a bad scenario file, option or value; an unreachable goal),
+1 failure (a bug of ours, or an interrupted run).
 """
 
 from __future__ import annotations
 
 import argparse
-import ast
 import sys
+import tempfile
+from pathlib import Path
 
 EPILOG = """examples:
   oceanreach list
+  oceanreach show strait-obstacles > my.yaml        # a registered scenario as a file
   oceanreach run double-gyre-kinematic --out runs/demo
-  oceanreach run double-gyre-kinematic --out runs/fine --set nx=401 --set ny=201
-  oceanreach run double-gyre-kinematic --set "goal=(1.5, 0.2)" --set preset=accurate
+  oceanreach run my.yaml --out runs/mine --set vehicles[0].speed=0.3 --set domain.cells=[401,201]
+  oceanreach run gyre-triangle --set N=15 --force   # a unique key may be named by its end
+  oceanreach plan --flow kinematic-double-gyre --start 0.3,0.3 --goal 1.7,0.7 --speed 0.2
+  oceanreach plan --flow currents.nc --domain 0,2,0,1 --cells 200,100 --start 0.3,0.3 \\
+      --goal 1.7,0.7 --speed 0.2 --out runs/one
+  oceanreach plot runs/demo                          # redraw the figures of a run
+  oceanreach check my.yaml                           # validate a scenario file only
+
+exit codes: 0 done, 2 bad input, 1 failure
 """
 
 
-def _parse_set(items: list[str]) -> dict:
-    out = {}
-    for item in items:
-        key, sep, raw = item.partition("=")
-        if not sep or not key:
-            raise ValueError(f"--set {item!r}: write key=value, e.g. --set speed=0.3")
-        try:
-            value = ast.literal_eval(raw)
-        except (ValueError, SyntaxError):
-            value = {"true": True, "false": False}.get(raw.lower(), raw)
-        out[key.strip()] = value
-    return out
+def _parser() -> argparse.ArgumentParser:
+    fmt = argparse.RawDescriptionHelpFormatter
+    parser = argparse.ArgumentParser(
+        prog="oceanreach", description="Time-optimal, obstacle-safe, coordinated routes for ocean "
+        "vehicles in currents, by level-set reachability.", epilog=EPILOG, formatter_class=fmt)
+    parser.add_argument("--version", action="store_true", help="print the version and exit")
+    sub = parser.add_subparsers(dest="command")
+    sub.add_parser("list", help="list the registered scenarios")
+    show = sub.add_parser("show", help="print a registered scenario as a scenario file (YAML)")
+    show.add_argument("name")
+    chk = sub.add_parser("check", help="validate a scenario (name or file) without running it")
+    chk.add_argument("scenario")
+    chk.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+
+    run = sub.add_parser("run", help="run a registered scenario or a scenario file", epilog=EPILOG,
+                         formatter_class=fmt)
+    run.add_argument("scenario", help="a registered name (see `oceanreach list`) or a .yaml file")
+    run.add_argument("--out", default=None, help="output folder (default runs/NAME)")
+    run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                     help="override a key of the scenario, e.g. vehicles[0].speed=0.3 (repeatable)")
+    run.add_argument("--force", action="store_true", help="replace an earlier result in --out")
+    run.add_argument("--quiet", action="store_true", help="print nothing on success")
+
+    plan = sub.add_parser("plan", help="one route from the shell (flow, start, goal, speed)",
+                          epilog=EPILOG, formatter_class=fmt)
+    plan.add_argument("--flow", required=True,
+                      help="kinematic-double-gyre, uniform, ocean-model:CONFIG, or a NetCDF file path")
+    plan.add_argument("--flow-set", action="append", default=[], metavar="KEY=VALUE",
+                      help="a flow parameter, e.g. A=0.1, u=0.05, n=24 (repeatable)")
+    plan.add_argument("--start", required=True, help="x,y")
+    plan.add_argument("--goal", required=True, help="x,y")
+    plan.add_argument("--speed", required=True, help="speed through the water")
+    plan.add_argument("--release", default="0", help="release time (default 0)")
+    plan.add_argument("--domain", default=None, help="x0,x1,y0,y1 (default: the flow's own)")
+    plan.add_argument("--cells", default=None, help="nx,ny (default 200 along the longer side)")
+    plan.add_argument("--preset", default="default", help="fast, default or accurate")
+    plan.add_argument("--out", default=None, help="also write the outputs to this folder")
+    plan.add_argument("--force", action="store_true")
+    plan.add_argument("--quiet", action="store_true")
+
+    plot = sub.add_parser("plot", help="redraw the figures of a finished run from its files")
+    plot.add_argument("folder")
+    return parser
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(
-        prog="oceanreach", description="Time-optimal routes for ocean vehicles in currents.",
-        epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    sub = parser.add_subparsers(dest="command", required=True)
-    sub.add_parser("list", help="list the registered scenarios")
-    run = sub.add_parser("run", help="run a registered scenario", epilog=EPILOG,
-                         formatter_class=argparse.RawDescriptionHelpFormatter)
-    run.add_argument("name", help="scenario name (see `oceanreach list`)")
-    run.add_argument("--out", default=None, help="output folder (default runs/NAME)")
-    run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                     help="override a scenario parameter (repeatable)")
-    run.add_argument("--quiet", action="store_true", help="print nothing on success")
-    args = parser.parse_args(argv)
-
-    from oceanreach.errors import PlanningError
-    from oceanreach.scenarios import SCENARIOS, get
+    parser = _parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # argparse has printed its usage message
+        return 0 if exc.code == 0 else 2
+    from oceanreach.errors import ObstacleViolation, PlanningError
 
     try:
-        if args.command == "list":
-            for name, sc in sorted(SCENARIOS.items()):
-                print(f"{name:28s} {sc.description}")
-            return 0
-        scenario = get(args.name)
-        overrides = _parse_set(args.set)
-        out = args.out or f"runs/{scenario.name}"
-        scenario.run(out, overrides, quiet=args.quiet)
-        return 0
+        return _dispatch(parser, args)
+    except ObstacleViolation as exc:  # a failure of the solve, not of the input
+        print(f"oceanreach: failed: {exc}", file=sys.stderr)
+        return 1
     except (PlanningError, ValueError) as exc:
         print(f"oceanreach: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print("oceanreach: interrupted", file=sys.stderr)
+        print("oceanreach: interrupted; nothing was written", file=sys.stderr)
         return 1
     except Exception as exc:  # a failure of ours: one line, not a traceback
         print(f"oceanreach: failed: {type(exc).__name__}: {exc}", file=sys.stderr)
         return 1
+
+
+def _dispatch(parser, args) -> int:
+    import oceanreach
+    from oceanreach import scenarios
+
+    if args.version:
+        print(f"oceanreach {oceanreach.__version__}")
+        return 0
+    if args.command is None:
+        parser.print_help()
+        return 2
+    if args.command == "list":
+        from oceanreach.scenarios.catalogue import description
+
+        for name in scenarios.names():
+            print(f"{name:24s} {description(name)}")
+        return 0
+    if args.command == "show":
+        sys.stdout.write(scenarios.text(args.name))
+        return 0
+    if args.command == "check":
+        spec, _, base = scenarios.load(args.scenario, args.set)
+        problem = scenarios.build(spec, base=base)
+        print(f"{args.scenario}: valid; {len(spec.vehicles)} vehicles, {len(spec.formations)} formations, "
+              f"{len(spec.obstacles)} obstacles on {problem.grid.nx} x {problem.grid.ny} cells")
+        return 0
+    if args.command == "run":
+        spec, doc, base = scenarios.load(args.scenario, args.set)
+        out = Path(args.out or f"runs/{spec.name}")
+        return _run(spec, doc, base, out, args.force, args.quiet)
+    if args.command == "plan":
+        return _plan(args)
+    if args.command == "plot":
+        from oceanreach.scenarios.figures import redraw
+
+        paths = redraw(args.folder)
+        print("wrote " + ", ".join(str(p) for p in paths) if paths else "no figures to draw")
+        return 0
+    raise AssertionError(args.command)
+
+
+def _run(spec, doc, base, out: Path, force: bool, quiet: bool, *, echo: bool = True) -> int:
+    from oceanreach import scenarios
+    from oceanreach.cli.progress import Progress
+
+    summary = scenarios.run(spec, out, doc=doc, base=base, force=force, report=Progress(enabled=not quiet))
+    if not quiet and echo:
+        _print_summary(summary)
+        print(f"wrote {out}/")
+    return 0
+
+
+def _print_summary(summary: dict) -> None:
+    for v in summary["vehicles"]:
+        print(f"  {v['name']}: arrives at t = {v['arrival_time']:.6g} (duration {v['duration']:.6g}), "
+              f"length {v['length']:.6g}"
+              + (f", miss distance {v['miss_distance']:.2e}" if v.get("miss_distance") is not None else ""))
+    for c in summary.get("comparison", []):
+        print(f"  {c['vehicle']}: ignoring the obstacles {c['duration_blind']:.4g} (enters "
+              f"{', '.join(c['blind_enters']) or 'none'}), avoiding them "
+              + ("unreached" if c["duration"] is None else f"{c['duration']:.4g}"))
+    for f in summary.get("formations", []):
+        print(f"  formation {f['name']}: γ mean {f['gamma_mean']:.3f}, max {f['gamma_max']:.3f}; sides "
+              f"{f['side_min']:.3g}–{f['side_max']:.3g}; {len(f['infeasible'])} infeasible optimisations")
+    if summary.get("unreached"):
+        print(f"  not reached: {', '.join(summary['unreached'])}")
+
+
+def _pair(text: str, option: str, n: int = 2) -> list:
+    import yaml
+
+    parts = [p.strip() for p in str(text).split(",")]
+    if len(parts) != n or not all(parts):
+        from oceanreach.errors import InvalidInput
+
+        raise InvalidInput(f"{option} {text!r}: need {n} comma-separated values")
+    return [yaml.safe_load(p) for p in parts]
+
+
+def _plan(args) -> int:
+    import yaml
+
+    from oceanreach import scenarios
+    from oceanreach.scenarios.schema import validate
+
+    flow: dict
+    if args.flow in ("kinematic-double-gyre", "uniform"):
+        flow = {"kind": args.flow}
+    elif args.flow.startswith("ocean-model:"):
+        flow = {"kind": "ocean-model", "config": args.flow.split(":", 1)[1], "parameters": {}}
+    elif args.flow.endswith((".nc", ".zarr", ".nc4")) or Path(args.flow).exists():
+        flow = {"kind": "file", "path": str(Path(args.flow).resolve())}
+    else:
+        from oceanreach.errors import InvalidInput
+
+        raise InvalidInput(f"--flow {args.flow!r}: need kinematic-double-gyre, uniform, "
+                           "ocean-model:CONFIG (double_gyre, strait, cavity) or a NetCDF file path")
+    for item in args.flow_set:
+        key, sep, raw = item.partition("=")
+        if not sep:
+            from oceanreach.errors import InvalidInput
+
+            raise InvalidInput(f"--flow-set {item!r}: write key=value")
+        target = flow["parameters"] if flow["kind"] == "ocean-model" and key not in ("t_end", "save_every") \
+            else flow
+        target[key.strip()] = yaml.safe_load(raw)
+    doc: dict = {"name": "plan", "description": "a one-off route from `oceanreach plan`", "flow": flow}
+    if args.domain is not None:
+        x0, x1, y0, y1 = _pair(args.domain, "--domain", 4)
+        doc["domain"] = {"x": [x0, x1], "y": [y0, y1]}
+        if args.cells is not None:
+            doc["domain"]["cells"] = _pair(args.cells, "--cells")
+        else:
+            side = max(float(x1) - float(x0), float(y1) - float(y0))
+            doc["domain"]["resolution"] = side / 200
+    elif flow["kind"] in ("kinematic-double-gyre",):
+        doc["domain"] = {"x": [0.0, 2.0], "y": [0.0, 1.0],
+                         "cells": _pair(args.cells, "--cells") if args.cells else [201, 101]}
+    doc["vehicles"] = [{"name": "vehicle", "start": _pair(args.start, "--start"),
+                        "goal": _pair(args.goal, "--goal"), "speed": yaml.safe_load(args.speed),
+                        "release": yaml.safe_load(args.release)}]
+    doc["planning"] = {"preset": args.preset}
+    if args.out is None:
+        doc["outputs"] = {"figure": False, "netcdf": False}
+    spec = validate(doc, source="plan")
+    if args.out is not None:
+        return _run(spec, doc, None, Path(args.out), args.force, args.quiet)
+    with tempfile.TemporaryDirectory() as tmp:
+        summary = scenarios.run(spec, Path(tmp) / "plan", doc=doc)
+    if not args.quiet:
+        _print_summary(summary)
+    return 0
 
 
 if __name__ == "__main__":

@@ -12,7 +12,8 @@ import numpy as np
 from oceanreach.files import atomic_write
 from oceanreach.planning.route import Route
 
-__all__ = ["atomic_write", "write_routes_csv", "write_summary"]
+__all__ = ["atomic_write", "reach_dataset", "read_fronts", "write_netcdf", "write_routes_csv",
+           "write_summary"]
 
 
 def _jsonable(value):
@@ -41,13 +42,143 @@ def write_summary(path, *, scenario: str, units: dict, routes: Sequence[Route], 
     return doc
 
 
-def write_routes_csv(path, routes: Sequence[Route]) -> None:
-    """``routes.csv`` with header ``vehicle,t,x,y,heading`` (heading in radians from +x)."""
+def write_routes_csv(path, routes: Sequence[Route], *, projection=None) -> None:
+    """``routes.csv`` with header ``vehicle,t,x,y,heading`` (heading in radians from +x); with
+    a ``projection`` (geographic runs: x, y in metres, t in seconds from the scenario's start
+    date) also ``lon,lat`` (degrees) and ``bearing`` (degrees clockwise from true north)."""
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
-    w.writerow(["vehicle", "t", "x", "y", "heading"])
+    w.writerow(["vehicle", "t", "x", "y", "heading"] + (["lon", "lat", "bearing"] if projection else []))
     for r in routes:
-        for t, (x, y), h in zip(r.t, r.xy, r.heading, strict=True):
-            w.writerow([r.name, f"{t:.10g}", f"{x:.10g}", f"{y:.10g}", f"{h:.10g}"])
+        if projection is not None:
+            lon, lat = projection.inverse(r.xy[:, 0], r.xy[:, 1])
+            bearing = projection.bearing(r.heading, r.xy[:, 0], r.xy[:, 1])
+        for k, (t, (x, y), h) in enumerate(zip(r.t, r.xy, r.heading, strict=True)):
+            row = [r.name, f"{t:.10g}", f"{x:.10g}", f"{y:.10g}", f"{h:.10g}"]
+            if projection is not None:
+                row += [f"{lon[k]:.7f}", f"{lat[k]:.7f}", f"{bearing[k]:.3f}"]
+            w.writerow(row)
     with atomic_write(path) as fh:
         fh.write(buf.getvalue())
+
+
+def reach_dataset(solves: Sequence[dict], *, n_fronts: int = 6, units: dict | None = None):
+    """The arrival-time fields of forward solves, and fronts, as a CF-1.8 ``xarray.Dataset``.
+
+    Parameters
+    ----------
+    solves : sequence of dict
+        ``{"label": str, "result": ReachResult, "vehicles": [names], "obstacles": bool}``; all
+        on the same grid.
+    n_fronts : int
+        Fronts ``T(x) = t`` saved per solve, evenly spaced from release to the last arrival,
+        as CF-1.8 line geometries (``geometry_type = "line"``: node counts, part node counts
+        and node coordinates, Section 7.5 of the CF conventions).
+    units : dict
+        ``{"length": ..., "time": ...}`` for the attrs.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``arrival_time(solve, y, x)`` (NaN where never reached), per-solve ``t0``, ``speed``,
+        ``start_x``, ``start_y``, ``vehicles``, and the fronts ``front_time(front)``,
+        ``front_solve(front)`` with their geometry container ``front_geometry``.
+    """
+    import xarray as xr
+
+    units = units or {}
+    lu, tu = units.get("length", "1"), units.get("time", "1")
+    grid = solves[0]["result"].grid
+    arrival = np.stack([np.asarray(s["result"].arrival, dtype=float) for s in solves])
+    times, owners, node_count, part_count, xs, ys = [], [], [], [], [], []
+    for k, s in enumerate(solves):
+        r = s["result"]
+        ends = [float(t) for t in r.goal_times if t is not None and np.isfinite(t)]
+        t_last = min(max(ends) if ends else float(np.nanmax(r.arrival)), float(r.t_end))
+        for t in np.linspace(r.t0, t_last, n_fronts + 1)[1:] if n_fronts else []:
+            lines = [ln for ln in r.fronts([t])[0] if len(ln) >= 2]
+            times.append(float(t))
+            owners.append(k)
+            node_count.append(sum(len(ln) for ln in lines))
+            for ln in lines:
+                part_count.append(len(ln))
+                xs.append(ln[:, 0])
+                ys.append(ln[:, 1])
+    ds = xr.Dataset(
+        {
+            "arrival_time": (("solve", "y", "x"), arrival, {
+                "long_name": "first arrival time of the reachability front", "units": tu,
+                "comment": "NaN where the front never arrived (land, or not reached)"}),
+            "t0": ("solve", [float(s["result"].t0) for s in solves],
+                   {"long_name": "release time", "units": tu}),
+            "t_end": ("solve", [float(s["result"].t_end) for s in solves],
+                      {"long_name": "time the forward solve stopped", "units": tu}),
+            "speed": ("solve", [float(s["result"].speed) for s in solves],
+                      {"long_name": "vehicle speed through the water", "units": units.get("speed", "1")}),
+            "start_x": ("solve", [float(s["result"].start[0]) for s in solves],
+                        {"long_name": "start x", "units": lu}),
+            "start_y": ("solve", [float(s["result"].start[1]) for s in solves],
+                        {"long_name": "start y", "units": lu}),
+            "vehicles": ("solve", [",".join(s["vehicles"]) for s in solves],
+                         {"long_name": "vehicles planned with this solve"}),
+            "avoids_obstacles": ("solve", np.array([int(bool(s["obstacles"])) for s in solves], np.int8),
+                                 {"long_name": "1 if the front avoided the obstacles",
+                                  "flag_values": np.array([0, 1], np.int8),
+                                  "flag_meanings": "obstacle_blind obstacle_avoiding"}),
+            "front_time": ("front", np.asarray(times, float), {
+                "long_name": "time of the reachability front", "units": tu,
+                "geometry": "front_geometry"}),
+            "front_solve": ("front", np.asarray(owners, np.int32),
+                            {"long_name": "index of the solve along dimension solve"}),
+            "front_geometry": ((), np.int32(0), {
+                "geometry_type": "line", "node_count": "front_node_count",
+                "part_node_count": "front_part_node_count",
+                "node_coordinates": "front_x front_y"}),
+            "front_node_count": ("front", np.asarray(node_count, np.int32),
+                                 {"long_name": "nodes of each front"}),
+            "front_part_node_count": ("front_part", np.asarray(part_count, np.int32),
+                                      {"long_name": "nodes of each line of a front"}),
+            "front_x": ("front_node", _cat(xs), {"units": lu, "axis": "X", "long_name": "front node x"}),
+            "front_y": ("front_node", _cat(ys), {"units": lu, "axis": "Y", "long_name": "front node y"}),
+        },
+        coords={
+            "x": ("x", grid.xc, {"units": lu, "axis": "X", "long_name": "cell centre x"}),
+            "y": ("y", grid.yc, {"units": lu, "axis": "Y", "long_name": "cell centre y"}),
+            "solve": ("solve", [s["label"] for s in solves], {"long_name": "forward solve"}),
+        },
+        attrs={"Conventions": "CF-1.8", "title": "oceanreach arrival-time fields and reachability fronts",
+               "source": "oceanreach level-set reachability (Lolla, Haley & Lermusiaux 2015)"},
+    )
+    if grid.land is not None:
+        ds["land"] = (("y", "x"), grid.land.astype(np.int8),
+                      {"long_name": "land mask", "flag_values": np.array([0, 1], np.int8),
+                       "flag_meanings": "water land"})
+    return ds
+
+
+def _cat(arrays) -> np.ndarray:
+    return np.concatenate(arrays) if arrays else np.zeros(0)
+
+
+def read_fronts(ds) -> list[dict]:
+    """The fronts of :func:`reach_dataset` back as ``{"solve", "t", "lines": [(n, 2) arrays]}``."""
+    out, node, part = [], 0, 0
+    parts = np.asarray(ds["front_part_node_count"])
+    x, y = np.asarray(ds["front_x"]), np.asarray(ds["front_y"])
+    for t, k, n in zip(np.asarray(ds["front_time"]), np.asarray(ds["front_solve"]),
+                       np.asarray(ds["front_node_count"]), strict=True):
+        lines, used = [], 0
+        while used < n:
+            m = int(parts[part])
+            lines.append(np.column_stack([x[node:node + m], y[node:node + m]]))
+            node, used, part = node + m, used + m, part + 1
+        out.append({"solve": int(k), "t": float(t), "lines": lines})
+    return out
+
+
+def write_netcdf(ds, path) -> None:
+    """``ds`` to ``path`` (NetCDF-4), atomically."""
+    from oceanreach.files import atomic_path
+
+    with atomic_path(path) as tmp:
+        ds.to_netcdf(tmp, format="NETCDF4")

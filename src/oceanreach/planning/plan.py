@@ -80,13 +80,15 @@ def plan_many(
     names: Sequence[str] | None = None,
     simulate: bool = True,
     unreachable: str = "raise",
+    progress=None,
 ) -> list[Route]:
     """Routes from one start and release time to several goals, sharing one forward solve.
 
     Each route's ``info["reach"]`` holds the shared :class:`ReachResult`; with obstacles,
     ``route.clearances`` the smallest clearance from each. ``unreachable="skip"`` puts None in
     the place of a goal the front does not reach by ``t_max`` instead of raising
-    :class:`UnreachableGoal` (the other routes are still returned).
+    :class:`UnreachableGoal` (the other routes are still returned). ``progress(t, steps)`` is
+    called as the front advances.
     """
     if unreachable not in ("raise", "skip"):
         raise InvalidInput(f"unreachable = {unreachable!r}: choose 'raise' or 'skip'")
@@ -97,7 +99,8 @@ def plan_many(
         names = [f"vehicle-{k + 1}" for k in range(len(goals))] if len(goals) > 1 else ["vehicle"]
     try:
         result: ReachResult = reach(flow, grid, start=start, speed=speed, t0=t0, goals=goals,
-                                    t_max=t_max, settings=settings, obstacles=obstacles)
+                                    t_max=t_max, settings=settings, obstacles=obstacles,
+                                    progress=progress)
     except UnreachableGoal as exc:
         if unreachable == "raise" or exc.result is None:
             raise

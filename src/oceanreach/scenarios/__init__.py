@@ -1,8 +1,17 @@
-"""Registered, named scenarios: ``get(name).run(out, **overrides)``."""
+"""Scenarios: YAML files that describe a whole mission, validated, planned and written out.
 
-from oceanreach.scenarios.registry import SCENARIOS, Scenario, get, register
+>>> from oceanreach.scenarios import load, run
+>>> spec, doc, base = load("double-gyre-kinematic", ["vehicles[0].speed=0.3"])
+>>> summary = run(spec, "runs/demo", doc=doc)
 
-# importing the modules registers their scenarios
-from oceanreach.scenarios import double_gyre_kinematic, gyre_formation, strait_obstacles  # noqa: F401  isort: skip
+Registered scenarios are the files in ``oceanreach/scenarios/files`` (:func:`names`,
+:func:`text`); the schema is :mod:`oceanreach.scenarios.schema`.
+"""
 
-__all__ = ["SCENARIOS", "Scenario", "get", "register"]
+from oceanreach.scenarios.build import Problem, build
+from oceanreach.scenarios.catalogue import apply_overrides, load, load_file, names, text
+from oceanreach.scenarios.run import OutputExists, run
+from oceanreach.scenarios.schema import ScenarioError, Spec, validate
+
+__all__ = ["OutputExists", "Problem", "ScenarioError", "Spec", "apply_overrides", "build", "load",
+           "load_file", "names", "run", "text", "validate"]

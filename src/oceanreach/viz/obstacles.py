@@ -143,8 +143,9 @@ def _partial(path: Path):
 
 
 def save_animation(path, flow, grid, routes, obstacles, t0, t1, *, blind=None, frames=60, fps=12,
-                   title="routes among moving obstacles"):
-    """An animation of the current, the obstacles and the vehicles from ``t0`` to ``t1``.
+                   title="routes among moving obstacles", fronts=()):
+    """An animation of the current, the obstacles and the vehicles from ``t0`` to ``t1``;
+    with ``fronts`` (forward solves, ``ReachResult``), their reachability fronts at each frame.
 
     GIF always (Pillow); the suffix ``.mp4`` uses ffmpeg when available. Written atomically.
     Returns the path written.
@@ -162,6 +163,10 @@ def save_animation(path, flow, grid, routes, obstacles, t0, t1, *, blind=None, f
         t = ts[k]
         plot_flow(flow, grid, t, ax=ax, colorbar=False, lighten=0.15, streamlines=False)
         plot_obstacles(obstacles, t, ax=ax, labels=False)
+        for r in fronts:
+            if r.t0 < t <= r.t_end:
+                for line in r.fronts([t])[0]:
+                    ax.plot(line[:, 0], line[:, 1], color="black", lw=0.6, alpha=0.8, zorder=3.5)
         if blind is not None:
             _draw_routes_until(ax, blind, t, style="--", lw=1.0, markers=False, zorder=3.8)
         _draw_routes_until(ax, routes, t)

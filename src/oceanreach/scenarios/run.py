@@ -1,0 +1,345 @@
+"""Running a scenario: plan every vehicle and formation, and write the outputs, all or nothing.
+
+The outputs go to a hidden folder beside ``out`` first and replace ``out`` in one step at the
+end: a run that fails or is killed leaves no half-written result, and an earlier result in
+``out`` is replaced only when asked (``force=True``).
+
+Files in ``out``:
+
+``summary.json``
+    Units, every route's summary (durations, lengths, miss distances, clearances), the
+    obstacle comparison, formations (γ, sides, optimisations), solver statistics.
+``routes.csv``
+    ``vehicle,t,x,y,heading``; obstacle-blind routes carry the suffix ``-blind``, members of
+    a formation are named ``FORMATION/NAME`` (leader first, in the polygon's cyclic order).
+``reach.nc``
+    CF-1.8 NetCDF: the arrival-time field of every forward solve and reachability fronts as
+    line geometries (:func:`oceanreach.io.outputs.reach_dataset`).
+``formations.nc``
+    With formations: γ(t) and the polygon's sides over time.
+``scenario.yaml``
+    The scenario as run (overrides applied), with the package version.
+``plan.png`` / ``routes.png`` / ``formation[-NAME].png``, ``routes.gif``
+    Figures and the animation (``outputs`` section).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import secrets
+import shutil
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+
+from oceanreach.errors import InvalidInput
+from oceanreach.io.outputs import reach_dataset, write_netcdf, write_routes_csv, write_summary
+from oceanreach.levelset.settings import Settings
+from oceanreach.planning.plan import plan_many
+from oceanreach.scenarios import schema as S
+from oceanreach.scenarios.build import Problem, build
+
+__all__ = ["OutputExists", "Quiet", "prepare_out", "run"]
+
+
+class OutputExists(InvalidInput):
+    """The output folder already holds a result (and ``force`` was not given)."""
+
+
+class Quiet:
+    """The reporter that says nothing: ``say(message)``, ``front(label) -> progress(t, steps)``,
+    ``count(label, total) -> tick()``."""
+
+    def say(self, message: str) -> None:
+        pass
+
+    def front(self, label: str):
+        return None
+
+    def done(self) -> None:
+        pass
+
+
+def units(spec: S.Spec) -> dict:
+    if spec.units == "SI":
+        return {"length": "m", "time": "s", "speed": "m/s", "heading": "radians counter-clockwise from +x"}
+    return {"length": "nondimensional", "time": "nondimensional", "speed": "nondimensional",
+            "heading": "radians counter-clockwise from +x"}
+
+
+def prepare_out(out: Path, force: bool) -> None:
+    """Refuse to replace an earlier result unless ``force``; refuse a folder that is not ours."""
+    if out.exists():
+        if not out.is_dir():
+            raise OutputExists(f"--out {out}: a file, not a folder; choose another --out")
+        entries = [p for p in out.iterdir() if not p.name.startswith(".")]
+        if entries and not (out / "summary.json").exists():
+            raise OutputExists(f"--out {out}: the folder holds other files, not an oceanreach result; "
+                               "choose another --out")
+        if entries and not force:
+            raise OutputExists(f"--out {out}: holds an earlier result; use --force to replace it, or "
+                               "choose another --out")
+
+
+@contextlib.contextmanager
+def _staging(out: Path):
+    """A hidden folder beside ``out``; on success it replaces ``out`` in one step."""
+    out.parent.mkdir(parents=True, exist_ok=True)
+    for stale in out.parent.glob(f".{out.name}.partial-*"):  # left by a run that was killed
+        pid = stale.name.rsplit("-", 2)[-2]
+        if not (pid.isdigit() and _alive(int(pid))):
+            shutil.rmtree(stale, ignore_errors=True)
+    stage = out.parent / f".{out.name}.partial-{os.getpid()}-{secrets.token_hex(3)}"
+    stage.mkdir()
+    try:
+        yield stage
+        if out.exists():
+            old = out.parent / f".{out.name}.old-{os.getpid()}-{secrets.token_hex(3)}"
+            os.replace(out, old)
+            os.replace(stage, out)
+            shutil.rmtree(old, ignore_errors=True)
+        else:
+            os.replace(stage, out)
+    except BaseException:
+        shutil.rmtree(stage, ignore_errors=True)
+        raise
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def run(spec: S.Spec, out, *, doc: dict | None = None, base: Path | None = None, force: bool = False,
+        report=None) -> dict:
+    """Plan ``spec`` and write its outputs to the folder ``out``; returns the summary.
+
+    Parameters
+    ----------
+    spec : Spec
+        The validated scenario.
+    out : path
+        Output folder; must not hold an earlier result unless ``force``.
+    doc : dict, optional
+        The scenario document as run (written to ``scenario.yaml``); default ``spec`` itself.
+    base : path, optional
+        Folder relative paths in the scenario start from.
+    report : object, optional
+        Progress reporter (:class:`Quiet` by default).
+    """
+    out = Path(out)
+    report = report or Quiet()
+    prepare_out(out, force)
+    problem = build(spec, base=base, progress=report.say)
+    plans = _plan(problem, report)
+    with _staging(out) as stage:
+        summary = _write(problem, plans, stage, doc, report)
+    report.done()
+    return summary
+
+
+# ---- planning -----------------------------------------------------------------------------
+
+def _plan(problem: Problem, report) -> dict:
+    spec, grid, flow, obs = problem.spec, problem.grid, problem.flow, problem.obstacles
+    p = spec.planning
+    settings = Settings.preset(p.preset)
+    aware, blind, unreached, solves = [], [], [], []
+    for k, idx in enumerate(problem.groups):
+        vs = [spec.vehicles[i] for i in idx]
+        v0 = vs[0]
+        common = dict(start=v0.start, goals=[v.goal for v in vs], speed=v0.speed, t0=v0.release,
+                      t_max=p.t_max, settings=settings, simulate=p.simulate,
+                      names=[v.name for v in vs], unreachable=p.unreachable)
+        label = f"solve-{k + 1}"
+        who = ", ".join(v.name for v in vs[:4]) + (f" and {len(vs) - 4} more" if len(vs) > 4 else "")
+        routes = plan_many(flow, grid, obstacles=obs, progress=report.front(
+            f"front for {who}" + (" among obstacles" if obs else "")), **common)
+        unreached += [v.name for v, r in zip(vs, routes, strict=True) if r is None]
+        if p.compare_blind:
+            free = plan_many(flow, grid, progress=report.front("front ignoring the obstacles"), **common)
+            unreached += [v.name for v, r in zip(vs, free, strict=True) if r is None]
+            keep = [a is not None and b is not None for a, b in zip(routes, free, strict=True)]
+            h = min(grid.dx, grid.dy)
+            blind += [replace(r, clearances=tuple(o.clearance_along(r.t, r.xy, spacing=0.1 * h) for o in obs))
+                      for r, ok in zip(free, keep, strict=True) if ok]
+            _solve(solves, free, f"{label}-blind", [v.name for v in vs], False)
+            routes = [r for r, ok in zip(routes, keep, strict=True) if ok]
+        routes = [r for r in routes if r is not None]
+        _solve(solves, routes, label, [v.name for v in vs], bool(obs))
+        aware += routes
+    groups = []
+    for k, f in enumerate(spec.formations):
+        report.say(f"formation {f.name}: {1 + len(f.followers)} vehicles, "
+                   + (f"N = {f.N}" if f.N is not None else f"{len(f.times)} optimisation times"))
+        groups.append(_formation(problem, f, settings, report))
+        _solve(solves, [groups[-1]["result"].leader], f"formation-{k + 1}", [f"{f.name}/{f.leader.name}"],
+               bool(obs))
+    return {"aware": aware, "blind": blind, "unreached": sorted(set(unreached)), "solves": solves,
+            "formations": groups}
+
+
+def _solve(solves: list, routes, label: str, names, obstacles: bool) -> None:
+    routes = [r for r in routes if r is not None]
+    if routes:
+        solves.append({"label": label, "result": routes[0].info["reach"], "vehicles": list(names),
+                       "obstacles": obstacles})
+
+
+def _formation(problem: Problem, f: S.Formation, settings, report) -> dict:
+    from oceanreach.formation import FixedOffsets, RegularPolygon, local_formation, plan_formation
+
+    score = (RegularPolygon(f.score.lambda_side, f.score.lambda_angle)
+             if isinstance(f.score, S.RegularPolygonScore) else FixedOffsets(f.score.offsets))
+    speeds = [f.leader.speed] + [m.speed or f.leader.speed for m in f.followers]
+    speed = speeds[0] if len(set(speeds)) == 1 else speeds
+    starts = [m.start for m in f.followers]
+    group = plan_formation(
+        problem.flow, problem.grid, leader_start=f.leader.start, leader_goal=f.leader.goal,
+        followers=starts, speed=speed, t0=f.leader.release, N=f.N, times=f.times, score=score,
+        d_min=f.d_min, d_max=np.inf if f.d_max is None else f.d_max, fallback=f.fallback,
+        settings=settings, obstacles=problem.obstacles, reference=f.reference)
+    names = [f.leader.name] + [m.name for m in f.followers]
+    routes = [replace(r, name=f"{f.name}/{n}") for r, n in zip(group.routes, names, strict=True)]
+    baseline = None
+    if f.baseline:
+        local = local_formation(problem.flow, problem.grid, starts=[f.leader.start, *starts],
+                                goal=f.leader.goal, speed=speed, t0=f.leader.release, score=score,
+                                settings=settings)
+        baseline = {"scheme": "local predictor-corrector about the centre of mass (Appendix B)",
+                    "gamma_mean": local.gamma_mean, "gamma_max": local.gamma_max,
+                    "side_min": float(local.sides.min()), "side_max": float(local.sides.max()),
+                    "centre_duration": float(local.leader.arrival_time - f.leader.release)}
+    return {"spec": f, "result": group, "routes": routes, "baseline": baseline}
+
+
+# ---- outputs ------------------------------------------------------------------------------
+
+def _write(problem: Problem, plans: dict, stage: Path, doc, report) -> dict:
+    import oceanreach
+    from oceanreach.scenarios.catalogue import dump
+
+    spec = problem.spec
+    u = units(spec)
+    formation_routes = [r for g in plans["formations"] for r in g["routes"]]
+    all_routes = plans["aware"] + formation_routes
+    blind = [replace(r, name=r.name + "-blind") for r in plans["blind"]]
+    geo = problem.geo
+    write_routes_csv(stage / "routes.csv", all_routes + blind,
+                     projection=geo.projection if geo else None)
+    extra = {}
+    if geo is not None:
+        extra["geographic"] = _geo_outputs(stage, problem, all_routes, blind)
+    if plans["blind"]:
+        extra["comparison"] = _comparison(plans)
+        extra["blind_vehicles"] = [r.summary() for r in plans["blind"]]
+    if spec.obstacles:
+        extra["obstacles"] = [_obstacle_summary(o, s, spec) for o, s in zip(problem.obstacles, spec.obstacles,
+                                                                            strict=True)]
+    if plans["formations"]:
+        extra["formations"] = [{"name": g["spec"].name, "vehicles": [r.name for r in g["routes"]],
+                                **g["result"].summary(), "baseline": g["baseline"]}
+                               for g in plans["formations"]]
+    flow_info = {"kind": spec.flow.kind}
+    ds = problem.dataset
+    if ds is not None and "cache_key" in ds.attrs:
+        flow_info["cache_key"] = ds.attrs["cache_key"]
+    summary = write_summary(
+        stage / "summary.json", scenario=spec.name, units=u, routes=all_routes,
+        oceanreach=oceanreach.__version__, unreached=plans["unreached"], **extra, flow=flow_info,
+        solver={s["label"]: s["result"].stats for s in plans["solves"]},
+        grid={"x": list(problem.grid.x), "y": list(problem.grid.y), "shape": list(problem.grid.shape),
+              "land_cells": int(problem.grid.land.sum()) if problem.grid.land is not None else 0},
+    )
+    if spec.outputs.netcdf and plans["solves"]:
+        write_netcdf(reach_dataset(plans["solves"], n_fronts=spec.outputs.fronts, units=u),
+                     stage / "reach.nc")
+    if plans["formations"]:
+        write_netcdf(_formations_dataset(plans["formations"], u), stage / "formations.nc")
+    as_run = {"oceanreach": oceanreach.__version__,
+              **{k: v for k, v in (doc if doc is not None else spec.model_dump(mode="json")).items()
+                 if k != "oceanreach"}}
+    from oceanreach.files import atomic_write
+
+    with atomic_write(stage / "scenario.yaml") as fh:
+        fh.write(dump(as_run))
+    if spec.outputs.figure or spec.outputs.animation:
+        report.say("figures")
+        from oceanreach.scenarios.figures import draw
+
+        draw(stage, problem, plans=plans)
+    return summary
+
+
+def _geo_outputs(stage: Path, problem: Problem, routes: list, blind: list) -> dict:
+    """GeoJSON and GPX of the routes, and each route in lon/lat, dates and days; checked
+    against the coastline polygons (metres of the route on land)."""
+    from oceanreach.geo import format_position, write_geojson, write_gpx
+
+    geo = problem.geo
+    everything = routes + blind
+    if everything:
+        t_ref = min(float(r.t0) for r in everything)
+        release = geo.date(t_ref)
+        write_geojson(stage / "routes.geojson", everything, geo.projection, release)
+        write_gpx(stage / "routes.gpx", everything, geo.projection, release)
+    out = {"projection": geo.projection.crs.srs, "start_date": str(geo.start_date) + "Z",
+           "region": {"lon": list(geo.region.lon), "lat": list(geo.region.lat),
+                      "resolution_m": geo.region.resolution}, "routes": []}
+    if geo.coastline is not None:
+        from oceanreach.geo.coastline import LICENCE
+
+        out["coastline"] = {"resolution": problem.spec.domain.coastline, "credit": LICENCE}
+    for r in everything:
+        (slon, slat), (glon, glat) = (geo.projection.inverse(*r.start), geo.projection.inverse(*r.goal))
+        entry = {"name": r.name, "start": format_position(float(slon), float(slat)),
+                 "goal": format_position(float(glon), float(glat)),
+                 "start_lonlat": [float(slon), float(slat)], "goal_lonlat": [float(glon), float(glat)],
+                 "departure": str(geo.date(r.t0)) + "Z", "arrival": str(geo.date(r.arrival_time)) + "Z",
+                 "duration_days": r.duration / 86400.0, "length_km": r.length / 1e3}
+        if geo.coastline is not None:
+            entry["on_land_m"] = geo.coastline.land_length(r, geo.projection)
+        out["routes"].append(entry)
+    return out
+
+
+def _comparison(plans: dict) -> list:
+    out = []
+    for b in plans["blind"]:
+        a = next((r for r in plans["aware"] if r.name == b.name), None)
+        out.append({
+            "vehicle": b.name, "goal": list(b.goal), "duration_blind": b.duration,
+            "duration": a.duration if a else None, "delay": (a.duration - b.duration) if a else None,
+            "blind_enters": [c.obstacle for c in b.clearances if c.distance < 0.0],
+            "min_clearance": min(c.distance for c in a.clearances) if a and a.clearances else None,
+        })
+    return out
+
+
+def _obstacle_summary(o, s: S.ObstacleSpec, spec: S.Spec) -> dict:
+    t = min([v.release for v in spec.vehicles] + [f.leader.release for f in spec.formations])
+    return {"name": o.name, "shape": s.shape.model_dump(), "motion": s.motion.kind,
+            "position_at_release": [float(v) for v in o.position(t)],
+            "velocity": [float(v) for v in o.velocity(t)]}
+
+
+def _formations_dataset(groups: list, u: dict):
+    import xarray as xr
+
+    ds = xr.Dataset(attrs={"Conventions": "CF-1.8", "title": "oceanreach formation scores over time"})
+    for k, g in enumerate(groups):
+        r, p = g["result"], f"f{k + 1}_"
+        ds[p + "gamma"] = (p + "time", r.gamma, {"long_name": f"coordination score of {g['spec'].name}",
+                                                  "units": "1"})
+        ds[p + "sides"] = ((p + "time", p + "side"), r.sides,
+                           {"long_name": f"sides of the polygon of {g['spec'].name}", "units": u["length"]})
+        ds = ds.assign_coords({p + "time": (p + "time", r.t, {"units": u["time"], "long_name": "time"})})
+        ds[p + "gamma"].attrs["formation"] = g["spec"].name
+    return ds

@@ -1,0 +1,125 @@
+"""Geographic scenarios end to end: lon/lat in, a local metric grid inside, lon/lat files out
+(CSV, GeoJSON, GPX), currents from a Copernicus-Marine-like file, coastline land."""
+
+import csv
+import json
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pytest
+import xarray as xr
+from pyproj import Geod
+from shapely.geometry import shape
+
+from oceanreach.cli.main import main
+from oceanreach.geo import testing
+from oceanreach.scenarios import build, validate
+
+OPEN_SEA = {
+    "name": "open-sea", "units": "SI", "start_date": "2026-02-05T00:00:00Z",
+    "domain": {"lon": [130.0, 132.0], "lat": [12.0, 14.0], "resolution": "4 km", "land": "none"},
+    "flow": {"kind": "uniform", "u": "10 cm/s", "v": 0.0},
+    "vehicles": [{"name": "glider", "start": "13°N 130°30'E", "goal": "13°N 131°30'E",
+                  "speed": "25 cm/s", "release": "12 h"}],
+}
+
+
+@pytest.fixture(scope="module")
+def open_sea(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("geo")
+    path = folder / "open-sea.yaml"
+    import yaml
+
+    path.write_text(yaml.safe_dump(OPEN_SEA), encoding="utf-8")
+    assert main(["run", str(path), "--out", str(folder / "out"), "--quiet"]) == 0
+    return folder / "out"
+
+
+def test_downstream_time_is_distance_over_speed_plus_current(open_sea):
+    s = json.loads((open_sea / "summary.json").read_text())
+    (r,) = s["geographic"]["routes"]
+    _, _, d = Geod(ellps="WGS84").inv(130.5, 13.0, 131.5, 13.0)
+    # along a parallel the route is not quite a straight line of the map, and the map's scale
+    # differs from 1 by (x / R)^2 / 2 < 1e-4 here; the level set is second order (4 km cells
+    # on a 108 km route): 0.3 % covers both
+    assert r["duration_days"] * 86400 == pytest.approx(d / 0.35, rel=3e-3)
+    assert r["departure"] == "2026-02-05T12:00:00.000Z"
+    assert s["vehicles"][0]["t0"] == 43200.0
+
+
+def test_geojson_gpx_and_csv_agree_in_lon_lat(open_sea):
+    doc = json.loads((open_sea / "routes.geojson").read_text())
+    assert doc["type"] == "FeatureCollection"
+    line = next(f for f in doc["features"] if f["geometry"]["type"] == "LineString")
+    geom = shape(line["geometry"])
+    assert geom.is_valid and geom.length > 0.9  # degrees of longitude
+    lon, lat = np.asarray(line["geometry"]["coordinates"]).T
+    assert lon[0] == pytest.approx(130.5, abs=1e-6) and lat[0] == pytest.approx(13.0, abs=1e-6)
+    times = np.array([c.removesuffix("Z") for c in line["properties"]["coordTimes"]], dtype="datetime64[ms]")
+    assert np.all(np.diff(times) > np.timedelta64(0, "ms"))
+    with (open_sea / "routes.csv").open() as fh:
+        rows = list(csv.DictReader(fh))
+    assert list(rows[0]) == ["vehicle", "t", "x", "y", "heading", "lon", "lat", "bearing"]
+    assert float(rows[0]["lon"]) == pytest.approx(lon[0], abs=1e-6)
+    assert float(rows[-1]["lat"]) == pytest.approx(lat[-1], abs=1e-6)
+    t = np.array([float(r["t"]) for r in rows])
+    start = np.datetime64("2026-02-05T00:00:00")
+    assert times[-1] == start + np.timedelta64(round(t[-1] * 1e3), "ms")
+    # heading east (0 rad) is a bearing of 90° up to the meridian convergence (< 1° here)
+    assert abs(float(rows[len(rows) // 2]["bearing"]) - 90.0) < 1.0
+    ns = {"g": "http://www.topografix.com/GPX/1/1"}
+    gpx = ET.parse(open_sea / "routes.gpx").getroot()
+    pts = gpx.findall("g:trk/g:trkseg/g:trkpt", ns)
+    assert len(pts) == len(lon)
+    assert float(pts[-1].get("lon")) == pytest.approx(lon[-1], abs=1e-6)
+    assert pts[0].find("g:time", ns).text.endswith("Z")
+
+
+def test_netcdf_and_scenario_as_run(open_sea):
+    with xr.open_dataset(open_sea / "reach.nc") as ds:
+        assert ds["arrival_time"].attrs["units"] == "s" and ds["x"].attrs["units"] == "m"
+    spec = validate(__import__("yaml").safe_load((open_sea / "scenario.yaml").read_text()))
+    assert spec.vehicles[0].speed == 0.25 and spec.vehicles[0].start == pytest.approx((130.5, 13.0))
+
+
+def test_currents_file_reaches_the_planner_rotated_and_in_time(tmp_path):
+    path = tmp_path / "cmems.nc"
+    times = np.datetime64("2024-03-01T00:00") + np.arange(4) * np.timedelta64(1, "D")
+    testing.write_cmems_like(path, lon=np.arange(122.0, 127.01, 0.25), lat=np.arange(8.0, 11.01, 0.25),
+                             times=times)
+    spec = validate({
+        "name": "cmems", "units": "SI", "start_date": "2024-03-01T12:00:00Z",
+        "domain": {"lon": [123.0, 126.0], "lat": [8.5, 10.5], "resolution": "10 km"},
+        "flow": {"kind": "currents", "path": str(path)},
+        "vehicles": [{"name": "g", "start": "9°05'N 123°40'E", "goal": "9°30'N 125°10'E",
+                      "speed": "25 cm/s"}],
+    })
+    problem = build(spec)
+    grid, geo = problem.grid, problem.geo
+    assert grid.land is not None and 0.2 < grid.land.mean() < 0.6  # Bohol, Leyte, Mindanao
+    from oceanreach.geo.currents import open_currents
+
+    mean = open_currents(path).compute()
+    j, i = np.argwhere(grid.water)[len(np.argwhere(grid.water)) // 2]
+    x, y = grid.xc[i], grid.yc[j]
+    lon, lat = geo.projection.inverse(x, y)
+    t = 12 * 3600.0  # 2024-03-02T00:00, a record of the file
+    at = mean.sel(time="2024-03-02T00:00").interp(lon=lon, lat=lat)
+    ue, vn = float(at.u), float(at.v)
+    ux, uy = geo.projection.vectors_to_grid(lon, lat, ue, vn)
+    u, v = problem.flow.velocity(np.array([x]), np.array([y]), t)
+    # the field is linear in lon and lat, so both bilinear interpolations are exact
+    assert u[0] == pytest.approx(float(ux), abs=1e-9) and v[0] == pytest.approx(float(uy), abs=1e-9)
+    assert np.hypot(u[0], v[0]) == pytest.approx(np.hypot(ue, vn), rel=1e-12)  # a rotation
+
+
+def test_a_start_on_land_names_the_point(tmp_path, capsys):
+    import yaml
+
+    doc = {**OPEN_SEA, "domain": {"lon": [123.0, 126.0], "lat": [8.5, 10.5], "resolution": "5 km"},
+           "vehicles": [{**OPEN_SEA["vehicles"][0], "start": "9°50'N 124°10'E",  # inland Bohol
+                         "goal": "9°30'N 125°10'E"}]}
+    path = tmp_path / "land.yaml"
+    path.write_text(yaml.safe_dump(doc), encoding="utf-8")
+    assert main(["run", str(path), "--out", str(tmp_path / "o"), "--quiet"]) == 2
+    assert "vehicles[0].start = 9°50.0'N 124°10.0'E: on land" in capsys.readouterr().err
