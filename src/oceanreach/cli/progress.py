@@ -57,6 +57,25 @@ class Progress:
 
         return update
 
+    def count(self, label: str):
+        """A ``progress(k, n)`` callback for ``n`` steps of work (pattern optimisations)."""
+        if not self.enabled:
+            return None
+        self.say(label)
+
+        def update(k: int, n: int) -> None:
+            line = f"  {k}/{n} [{'#' * round(20 * k / n):20s}] ({time.perf_counter() - self._t0:.0f} s)"
+            if self.tty:
+                self.stream.write("\r" + line.ljust(60))
+                self._open = k < n
+                if k == n:
+                    self.stream.write("\n")
+            elif k == n or k % max(1, n // 5) == 0:
+                self.stream.write(line + "\n")
+            self.stream.flush()
+
+        return update
+
     def done(self) -> None:
         if self.enabled:
             self._end_line()

@@ -222,7 +222,7 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
                    N: int | None = 3, times=None, score=None, d_min: float = 0.0,
                    d_max: float = np.inf, fallback: str = "relax", settings=None, obstacles=(),
                    spacing: float | None = None, samples_per_interval: int = 40,
-                   reference: str = "leader") -> FormationResult:
+                   reference: str = "leader", progress=None) -> FormationResult:
     """Algorithm 1: the leader's time-optimal route, and followers that keep the pattern.
 
     Parameters
@@ -248,6 +248,8 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
         included — gets a short-term front, and the search picks the most regular polygon whose
         centroid is within two front spacings of the centre's point (``d_min``/``d_max`` then
         also bound each vehicle's distance from the centre). Vectorised, not compiled: slower.
+    progress : callable(k, n), optional
+        Called after each of the ``n`` optimisations (``k`` = 1 … n).
     """
     wall0 = _time.perf_counter()
     settings = Settings() if settings is None else (Settings.preset(settings) if isinstance(settings, str)
@@ -299,7 +301,9 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
     segments = [[] for _ in followers]
     optimisations, events = [], []
     t_prev = float(t0)
-    for t_next in T:
+    for k_opt, t_next in enumerate(T):
+        if progress is not None and k_opt:
+            progress(k_opt, len(T))
         w0 = _time.perf_counter()
         fronts = [_Front(flow, grid, tuple(where[k]), t_prev, float(t_next), float(speeds[k + 1]),
                          settings, obstacles, spacing) for k in range(len(followers))]
@@ -365,6 +369,8 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
     P = np.stack([r.position_at(ts) for r in [leader, *routes]], axis=1)  # (n_t, m, 2)
     gamma = np.asarray(score(P), dtype=float)
     sides = np.linalg.norm(np.roll(P, -1, axis=1) - P, axis=-1)
+    if progress is not None:
+        progress(len(T), len(T))
     return FormationResult(leader=leader, followers=routes, optimisations=optimisations, score=score,
                            t=ts, gamma=gamma, sides=sides, events=events,
                            wall_s=_time.perf_counter() - wall0)

@@ -14,13 +14,15 @@ from oceanreach.ocean.configs import cavity, channel, double_gyre, strait
 from oceanreach.ocean.model import OceanModel
 from oceanreach.ocean.output import read_netcdf, to_flow, write_netcdf
 from oceanreach.ocean.parameters import Numerics, Physics
+from oceanreach.ocean.philippines import PhilippinesSetup, philippines, philippines_currents
 from oceanreach.ocean.projection import divergence
 from oceanreach.ocean.stepper import State, Stepper
 from oceanreach.ocean.strait import StraitModel, StraitSetup, reattachment_lengths
 from oceanreach.ocean.timestep import stable_dt
 
 __all__ = [
-    "Boundaries", "Boundary", "Numerics", "OceanModel", "Physics", "State", "Stepper", "StraitModel",
-    "StraitSetup", "cached_run", "cavity", "channel", "divergence", "double_gyre", "read_netcdf",
+    "Boundaries", "Boundary", "Numerics", "OceanModel", "PhilippinesSetup", "Physics", "State", "Stepper",
+    "StraitModel", "StraitSetup", "cached_run", "cavity", "channel", "divergence", "double_gyre",
+    "philippines", "philippines_currents", "read_netcdf",
     "reattachment_lengths", "stable_dt", "strait", "to_flow", "write_netcdf",
 ]

@@ -15,6 +15,11 @@ Four kinds (``Boundary.kind``):
     Dirichlet condition of the pressure Poisson equation).
 
 Land cells (``Grid.land``) are no-slip walls.
+
+An inflow side may also carry a time-varying part: its inward speed is then
+``profile(s) + modulation(t) * modulated_profile(s)``, with one ``Boundaries.modulation`` for all
+sides (a tide entering one side and leaving another). The steady and the modulated profiles must
+each bring zero net volume into a domain without an outflow side.
 """
 
 from __future__ import annotations
@@ -48,11 +53,15 @@ class Boundary:
     profile : callable, optional
         For ``"inflow"`` only: ``profile(s) -> speed``, the velocity *into* the domain at the
         coordinates ``s`` (array, length units) along the side (velocity units).
+    modulated_profile : callable, optional
+        For ``"inflow"`` only: ``modulated_profile(s) -> speed``, the shape of the time-varying
+        part of the inward speed, multiplied by ``Boundaries.modulation(t)`` (velocity units).
     """
 
     kind: BoundaryKind = "noslip"
     wall_speed: float = 0.0
     profile: Callable[[np.ndarray], np.ndarray] | None = None
+    modulated_profile: Callable[[np.ndarray], np.ndarray] | None = None
 
     def __post_init__(self) -> None:
         if self.kind not in KINDS:
@@ -69,6 +78,11 @@ class Boundary:
                 f"Boundary.profile = {self.profile!r} with kind = {self.kind!r}: a profile is "
                 "required for kind = 'inflow' and allowed only there"
             )
+        if self.modulated_profile is not None and self.kind != "inflow":
+            raise InvalidInput(
+                f"Boundary.modulated_profile = {self.modulated_profile!r} with kind = {self.kind!r}: "
+                "a time-varying inflow needs kind = 'inflow'"
+            )
 
     @property
     def tangential_ghost(self) -> tuple[float, float]:
@@ -79,29 +93,55 @@ class Boundary:
         return -1.0, 2.0 * self.wall_speed  # the mean of inside and ghost is the wall value
 
     def inflow_speed(self, s: np.ndarray) -> np.ndarray:
-        """Inward normal velocity at the coordinates ``s`` along the side (zero for walls)."""
-        if self.kind != "inflow":
+        """Steady inward normal velocity at the coordinates ``s`` along the side (zero for walls)."""
+        return self._evaluate("profile", s)
+
+    def modulated_speed(self, s: np.ndarray) -> np.ndarray:
+        """Shape of the time-varying inward velocity at ``s`` (zero without a modulated profile)."""
+        return self._evaluate("modulated_profile", s)
+
+    def _evaluate(self, name: str, s: np.ndarray) -> np.ndarray:
+        function = getattr(self, name)
+        if self.kind != "inflow" or function is None:
             return np.zeros_like(s, dtype=float)
-        speed = np.broadcast_to(np.asarray(self.profile(s), dtype=float), np.shape(s)).copy()
+        speed = np.broadcast_to(np.asarray(function(s), dtype=float), np.shape(s)).copy()
         if not np.all(np.isfinite(speed)):
-            raise InvalidInput(f"Boundary.profile returned non-finite speeds: {speed!r}")
+            raise InvalidInput(f"Boundary.{name} returned non-finite speeds: {speed!r}")
         return speed
 
 
 @dataclass(frozen=True, kw_only=True)
 class Boundaries:
-    """One :class:`Boundary` per side; every side defaults to a no-slip wall at rest."""
+    """One :class:`Boundary` per side; every side defaults to a no-slip wall at rest.
+
+    ``modulation(t) -> float`` (model time units), with ``|modulation| <= 1``, multiplies the
+    ``modulated_profile`` of every side (the time step is built for ``|profile| +
+    |modulated_profile|``); it is required exactly when some side has a modulated profile.
+    """
 
     west: Boundary = Boundary()
     east: Boundary = Boundary()
     south: Boundary = Boundary()
     north: Boundary = Boundary()
+    modulation: Callable[[float], float] | None = None
 
     def __post_init__(self) -> None:
         for side in SIDES:
             value = getattr(self, side)
             if not isinstance(value, Boundary):
                 raise InvalidInput(f"Boundaries.{side} = {value!r}: must be a Boundary")
+        shaped = [side for side in SIDES if getattr(self, side).modulated_profile is not None]
+        if (self.modulation is None) != (not shaped):
+            raise InvalidInput(
+                f"Boundaries.modulation = {self.modulation!r} with modulated profiles on "
+                f"{shaped or 'no side'}: a modulation needs a side with a modulated_profile, and "
+                "a modulated_profile needs a modulation"
+            )
+
+    @property
+    def unsteady(self) -> bool:
+        """True if the boundary inflow varies in time (a modulation is set)."""
+        return self.modulation is not None
 
     @property
     def has_outflow(self) -> bool:

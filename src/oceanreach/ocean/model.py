@@ -37,7 +37,8 @@ def _boundary_speed(grid: Grid, boundaries: Boundaries) -> float:
     for side in SIDES:
         b = getattr(boundaries, side)
         s = grid.yc if side in ("west", "east") else grid.xc
-        speed = max(speed, abs(b.wall_speed), float(np.max(np.abs(b.inflow_speed(s)), initial=0.0)))
+        inflow = np.abs(b.inflow_speed(s)) + np.abs(b.modulated_speed(s))  # |modulation| <= 1
+        speed = max(speed, abs(b.wall_speed), float(np.max(inflow, initial=0.0)))
     return speed
 
 
@@ -46,15 +47,17 @@ def _check_balance(grid: Grid, boundaries: Boundaries) -> None:
     if boundaries.has_outflow:
         return
     b = boundaries
-    net = (np.sum(b.west.inflow_speed(grid.yc)[grid.water[:, 0]]) * grid.dy
-           + np.sum(b.east.inflow_speed(grid.yc)[grid.water[:, -1]]) * grid.dy
-           + np.sum(b.south.inflow_speed(grid.xc)[grid.water[0]]) * grid.dx
-           + np.sum(b.north.inflow_speed(grid.xc)[grid.water[-1]]) * grid.dx)
-    if abs(net) > 1e-12 * max(1.0, _boundary_speed(grid, b)):
-        raise InvalidInput(
-            f"Boundaries: net inflow {net:g} into a domain with no outflow side; an "
-            "incompressible flow needs zero net inflow or an 'outflow' side"
-        )
+    for part in ("inflow_speed", "modulated_speed"):  # each must balance for all t
+        net = (np.sum(getattr(b.west, part)(grid.yc)[grid.water[:, 0]]) * grid.dy
+               + np.sum(getattr(b.east, part)(grid.yc)[grid.water[:, -1]]) * grid.dy
+               + np.sum(getattr(b.south, part)(grid.xc)[grid.water[0]]) * grid.dx
+               + np.sum(getattr(b.north, part)(grid.xc)[grid.water[-1]]) * grid.dx)
+        if abs(net) > 1e-12 * max(1.0, _boundary_speed(grid, b)):
+            what = "net inflow" if part == "inflow_speed" else "net modulated inflow"
+            raise InvalidInput(
+                f"Boundaries: {what} {net:g} into a domain with no outflow side; an "
+                "incompressible flow needs zero net inflow or an 'outflow' side"
+            )
 
 
 class OceanModel:
@@ -119,6 +122,10 @@ class OceanModel:
             b = getattr(self.boundaries, side)
             out[f"boundary_{side}"] = b.kind
             out[f"boundary_{side}_wall_speed"] = float(b.wall_speed)
+        g = self.boundaries.modulation
+        if g is not None:  # only then, so that the attrs of steady runs are unchanged
+            out["boundary_modulation"] = (
+                f"{getattr(g, '__module__', '')}.{getattr(g, '__qualname__', type(g).__name__)}")
         out.update(dt=self.dt, velocity_scale=float(self.velocity_scale), cfl=float(self.numerics.cfl),
                    time_scheme="AB2 explicit (advection, Coriolis, wind) + backward Euler diffusion "
                                "+ incremental projection",

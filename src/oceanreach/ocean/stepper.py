@@ -8,10 +8,15 @@ Laplacian and ``G``, ``D`` the projection operators (Section 5.1; Ueckermann et 
 
 The Helmholtz matrices and the Poisson matrix are factorised once (``splu``) by
 :meth:`Stepper.build`; :meth:`Stepper.advance` is a pure function of the state.
+
+A time-varying boundary inflow ``g(t) m(s)`` (``Boundaries.modulation``) changes only known face
+values, never which faces are known, so the matrices stay; the face values and the diffusion
+right-hand side ``b`` (linear in the face values) are ``steady + g(t^{n+1}) * (those of m)``.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -20,13 +25,13 @@ import scipy.sparse.linalg as spla
 
 from oceanreach.grid import Grid
 from oceanreach.ocean.advection import advection
-from oceanreach.ocean.boundaries import Boundaries
+from oceanreach.ocean.boundaries import SIDES, Boundaries, Boundary
 from oceanreach.ocean.diffusion import laplacian
 from oceanreach.ocean.parameters import Physics
 from oceanreach.ocean.projection import Projection
 from oceanreach.ocean.staggering import OUTFLOW, UNKNOWN, Frame, frames
 
-__all__ = ["State", "Stepper", "coriolis"]
+__all__ = ["Modulation", "State", "Stepper", "coriolis"]
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
@@ -69,6 +74,42 @@ def _fill(frame: Frame, interior: np.ndarray) -> np.ndarray:
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
+class Modulation:
+    """The time-varying boundary inflow ``factor(t) * m(s)`` on the faces (see the module doc).
+
+    ``fixed`` holds ``m`` on the boundary faces of u and of v (v frame), ``boundary_terms`` its
+    diffusion right-hand side ``dt/Re b(m)``, in the unknown order of each component.
+    """
+
+    factor: Callable[[float], float]
+    fixed: tuple[np.ndarray, np.ndarray]
+    boundary_terms: tuple[np.ndarray, np.ndarray]
+
+    @classmethod
+    def build(cls, grid: Grid, boundaries: Boundaries, nu: float) -> Modulation:
+        """The face values and diffusion terms of the modulated profiles, with viscosity ``nu``."""
+        def shaped(b: Boundary) -> Boundary:
+            if b.kind != "inflow":
+                return b
+            return Boundary(kind="inflow", profile=b.modulated_profile or np.zeros_like)
+
+        fu, fv = frames(grid, Boundaries(**{side: shaped(getattr(boundaries, side)) for side in SIDES}))
+        fixed, terms = [], []
+        for frame in (fu, fv):
+            # b is affine in the known face values: its part from m is b(m) - b(0)
+            b_m = laplacian(frame)[1] - laplacian(replace(frame, fixed=np.zeros_like(frame.fixed)))[1]
+            fixed.append(frame.fixed)
+            terms.append(nu * b_m)
+        return cls(factor=boundaries.modulation, fixed=tuple(fixed), boundary_terms=tuple(terms))
+
+    def at(self, frames_: tuple[Frame, Frame], terms: tuple[np.ndarray, np.ndarray], t: float):
+        """The frames and diffusion terms at time ``t``: steady ones plus ``factor(t)`` times these."""
+        g = float(self.factor(t))
+        return (tuple(replace(f, fixed=f.fixed + g * m) for f, m in zip(frames_, self.fixed, strict=True)),
+                tuple(b + g * m for b, m in zip(terms, self.boundary_terms, strict=True)))
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
 class Stepper:
     """The factorised operators of one (grid, boundaries, physics, dt); see the module doc."""
 
@@ -81,6 +122,7 @@ class Stepper:
     projection: Projection
     f_faces: tuple[np.ndarray, np.ndarray]
     wind: tuple[np.ndarray, np.ndarray]  # a tau_x on u faces, a tau_y on v faces
+    modulation: Modulation | None = None  # a time-varying boundary inflow
 
     @classmethod
     def build(cls, grid: Grid, boundaries: Boundaries, physics: Physics, dt: float) -> Stepper:
@@ -102,12 +144,20 @@ class Stepper:
             a = physics.wind_amplitude
             wind = (a * np.asarray(physics.wind_stress(xu, yu)[0], dtype=float),
                     a * np.asarray(physics.wind_stress(xv, yv)[1], dtype=float))
+        modulation = Modulation.build(grid, boundaries, nu) if boundaries.unsteady else None
         return cls(grid=grid, physics=physics, dt=dt, frames=(fu, fv), helmholtz=tuple(helmholtz),
-                   boundary_terms=tuple(terms), projection=projection, f_faces=f_faces, wind=wind)
+                   boundary_terms=tuple(terms), projection=projection, f_faces=f_faces, wind=wind,
+                   modulation=modulation)
+
+    def boundary_at(self, t: float) -> tuple[tuple[Frame, Frame], tuple[np.ndarray, np.ndarray]]:
+        """The frames (known face values) and diffusion terms ``dt/Re b`` at time ``t``."""
+        if self.modulation is None:
+            return self.frames, self.boundary_terms
+        return self.modulation.at(self.frames, self.boundary_terms, t)
 
     def initial_state(self, u: np.ndarray | None = None, v: np.ndarray | None = None) -> State:
         """A divergence-free state from initial faces (rest by default), boundary values set."""
-        fu, fv = self.frames
+        fu, fv = self.boundary_at(0.0)[0]
         u0 = np.zeros(fu.kind.shape) if u is None else np.asarray(u, dtype=float)
         v0 = np.zeros(fv.kind.shape[::-1]) if v is None else np.asarray(v, dtype=float)
         u0 = _fill(fu, u0[fu.kind == UNKNOWN])
@@ -132,13 +182,14 @@ class Stepper:
         else:
             rate = tuple(1.5 * e - 0.5 * e0 for e, e0 in zip(tendency, state.tendency, strict=True))
         grad = self.projection.gradient(state.p)
+        frames_, terms = self.boundary_at(state.t + dt)  # implicit diffusion: boundary at t^{n+1}
         predicted = []
-        for k, (frame, q, e) in enumerate(zip(self.frames, (state.u, state.v.T), (rate[0], rate[1].T),
+        for k, (frame, q, e) in enumerate(zip(frames_, (state.u, state.v.T), (rate[0], rate[1].T),
                                               strict=True)):
             jj, ii = self.projection.faces[k]
             unknown = frame.kind[jj, ii] == UNKNOWN  # the free faces in unknown order
             mask = frame.kind == UNKNOWN
-            rhs = q[mask] + dt * (e[mask] - grad[k][unknown]) + self.boundary_terms[k]
+            rhs = q[mask] + dt * (e[mask] - grad[k][unknown]) + terms[k]
             predicted.append(_fill(frame, self.helmholtz[k].solve(rhs)))
         u, v, phi = self.projection.project(predicted[0], predicted[1].T, dt)
         return replace(state, u=u, v=v, p=state.p + phi, t=state.t + dt, step=state.step + 1,

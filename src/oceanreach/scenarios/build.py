@@ -192,7 +192,56 @@ def _currents(spec, f: S.CurrentsFlow, geo: Geo, grid: Grid, base: Path, progres
 
 
 def _geo_ocean(spec, f: S.OceanModelFlow, geo: Geo, grid: Grid, progress):
-    raise ScenarioError(f"flow.config = {f.config!r}: not a geographic ocean-model configuration")
+    """The synthetic Philippine ocean (:mod:`oceanreach.ocean.philippines`) run on the
+    scenario's own box, so its projection is the planning grid's; land (NaN) is filled with the
+    nearest sea value, so the finer planning grid's coast decides what is land."""
+    from dataclasses import fields
+
+    from scipy import ndimage
+
+    from oceanreach.flows.gridded import GriddedFlow
+    from oceanreach.ocean.philippines import PhilippinesSetup, philippines_currents
+
+    names = [x.name for x in fields(PhilippinesSetup)]
+    params = dict(f.parameters)
+    valid = ", ".join(n for n in names if n not in ("lon", "lat"))
+    for key in params:
+        if key in ("lon", "lat"):
+            raise ScenarioError(f"flow.parameters.{key}: the model runs on the domain's box; "
+                                f"set domain.{key}")
+        if key not in names:
+            raise ScenarioError(f"flow.parameters.{key}: not a parameter of the ocean-model config "
+                                f"'philippines'; valid: {valid}")
+    params.update(lon=tuple(spec.domain.lon), lat=tuple(spec.domain.lat))
+    if f.t_end is not None:
+        params["duration"] = f.t_end
+    if f.save_every is not None:
+        params["save_every"] = f.save_every
+    if progress is not None:
+        progress("synthetic Philippine ocean model (cached after the first run; about a minute)")
+    try:
+        ds = philippines_currents(**params)
+    except InvalidInput as exc:
+        raise ScenarioError(f"flow.parameters: {exc}") from None
+    u = np.asarray(ds["u"], dtype=float)
+    v = np.asarray(ds["v"], dtype=float)
+    land = ~np.isfinite(u[0])
+    if land.any():
+        _, (jj, ii) = ndimage.distance_transform_edt(land, return_indices=True)
+        u, v = u[:, jj, ii], v[:, jj, ii]
+    # one more line of cells on every side (edge values): the planning grid's cells reach the
+    # box's edge, half a model cell beyond the model's outermost centres
+    import xarray as xr
+
+    x, y = np.asarray(ds["x"], dtype=float), np.asarray(ds["y"], dtype=float)
+    pad = ((0, 0), (1, 1), (1, 1))
+    filled = xr.Dataset(
+        {name: (("time", "y", "x"), np.pad(a, pad, mode="edge"), ds[name].attrs)
+         for name, a in (("u", u), ("v", v))},
+        coords={"time": ds["time"], "x": ("x", np.r_[2 * x[0] - x[1], x, 2 * x[-1] - x[-2]], ds["x"].attrs),
+                "y": ("y", np.r_[2 * y[0] - y[1], y, 2 * y[-1] - y[-2]], ds["y"].attrs)},
+        attrs=ds.attrs)
+    return GriddedFlow(filled), ds
 
 
 # ---- flow ---------------------------------------------------------------------------------

@@ -53,7 +53,7 @@ def draw(folder: Path, problem, *, plans: dict) -> list[Path]:
             path = out / "routes.png"
         else:
             first = next(s for s in plans["solves"] if not s["label"].startswith("formation"))
-            ax = plot_plan(first["result"], aware)
+            ax = plot_plan(first["result"], aware, geo=problem.geo)
             fig = ax.figure
             path = out / "plan.png"
         save_figure(fig, path, dpi=spec.outputs.dpi)

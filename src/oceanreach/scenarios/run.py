@@ -58,6 +58,9 @@ class Quiet:
     def front(self, label: str):
         return None
 
+    def count(self, label: str):
+        return None
+
     def done(self) -> None:
         pass
 
@@ -177,8 +180,6 @@ def _plan(problem: Problem, report) -> dict:
         aware += routes
     groups = []
     for k, f in enumerate(spec.formations):
-        report.say(f"formation {f.name}: {1 + len(f.followers)} vehicles, "
-                   + (f"N = {f.N}" if f.N is not None else f"{len(f.times)} optimisation times"))
         groups.append(_formation(problem, f, settings, report))
         _solve(solves, [groups[-1]["result"].leader], f"formation-{k + 1}", [f"{f.name}/{f.leader.name}"],
                bool(obs))
@@ -205,7 +206,8 @@ def _formation(problem: Problem, f: S.Formation, settings, report) -> dict:
         problem.flow, problem.grid, leader_start=f.leader.start, leader_goal=f.leader.goal,
         followers=starts, speed=speed, t0=f.leader.release, N=f.N, times=f.times, score=score,
         d_min=f.d_min, d_max=np.inf if f.d_max is None else f.d_max, fallback=f.fallback,
-        settings=settings, obstacles=problem.obstacles, reference=f.reference)
+        settings=settings, obstacles=problem.obstacles, reference=f.reference,
+        progress=report.count(f"formation {f.name}: {1 + len(f.followers)} vehicles, pattern optimisations"))
     names = [f.leader.name] + [m.name for m in f.followers]
     routes = [replace(r, name=f"{f.name}/{n}") for r, n in zip(group.routes, names, strict=True)]
     baseline = None

@@ -161,7 +161,7 @@ class KinematicDoubleGyreFlow(Section):
     omega: float = 2 * math.pi / 10
 
 
-OCEAN_CONFIGS = ("double_gyre", "strait", "cavity")
+OCEAN_CONFIGS = ("double_gyre", "strait", "cavity", "philippines")
 
 
 class OceanModelFlow(Section):
@@ -170,8 +170,14 @@ class OceanModelFlow(Section):
     kind: Literal["ocean-model"]
     config: Literal[OCEAN_CONFIGS]
     parameters: dict[str, Any] = {}
-    t_end: Annotated[Time, Field(gt=0)]
-    save_every: Annotated[Time, Field(gt=0)]
+    t_end: Annotated[Time, Field(gt=0)] | None = None  # end of the saved run (philippines: its duration)
+    save_every: Annotated[Time, Field(gt=0)] | None = None
+
+    @model_validator(mode="after")
+    def _check(self):
+        if self.config != "philippines" and (self.t_end is None or self.save_every is None):
+            raise ValueError(f"config {self.config!r} needs t_end and save_every")
+        return self
 
 
 class FileFlow(Section):
@@ -405,6 +411,9 @@ class Spec(Section):
                              "e.g. 2009-02-05T00:00:00Z")
         if isinstance(self.flow, CurrentsFlow) and not geo:
             raise ValueError("flow kind 'currents' (lon/lat files) needs a geographic domain (lon, lat)")
+        if isinstance(self.flow, OceanModelFlow) and (self.flow.config == "philippines") != geo:
+            raise ValueError("the ocean-model config 'philippines' needs a geographic domain (lon, lat), "
+                             "and the other configs a nondimensional one")
         if geo and isinstance(self.flow, KinematicDoubleGyreFlow | FileFlow):
             raise ValueError(f"flow kind {self.flow.kind!r} is not geographic; use currents, uniform "
                              "or ocean-model")
