@@ -6,7 +6,8 @@ field, the offending value and what would be valid.
 
 from __future__ import annotations
 
-__all__ = ["FlowError", "InvalidInput", "ObstacleViolation", "PlanningError", "UnreachableGoal"]
+__all__ = ["BacktrackFailure", "FlowError", "InvalidInput", "ObstacleViolation", "PlanningError",
+           "UnreachableGoal"]
 
 
 class PlanningError(Exception):
@@ -47,3 +48,8 @@ class ObstacleViolation(PlanningError):
     def __init__(self, message: str, *, route=None) -> None:
         super().__init__(message)
         self.route = route
+
+
+class BacktrackFailure(PlanningError):
+    """Backtracking lost the front: the route's point at the start front's time is not on that
+    front (a failure of the solve, never returned as a result)."""

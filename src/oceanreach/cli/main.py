@@ -78,11 +78,11 @@ def main(argv: list[str] | None = None) -> int:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # argparse has printed its usage message
         return 0 if exc.code == 0 else 2
-    from oceanreach.errors import ObstacleViolation, PlanningError
+    from oceanreach.errors import BacktrackFailure, ObstacleViolation, PlanningError
 
     try:
         return _dispatch(parser, args)
-    except ObstacleViolation as exc:  # a failure of the solve, not of the input
+    except (ObstacleViolation, BacktrackFailure) as exc:  # a failure of the solve, not of the input
         print(f"oceanreach: failed: {exc}", file=sys.stderr)
         return 1
     except (PlanningError, ValueError) as exc:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 
 from oceanreach.errors import InvalidInput
@@ -54,6 +55,9 @@ class Settings:
         backtrack routes on its zero level instead of on the arrival-time field. None: only
         among moving obstacles, where the reachable set is not monotone in time and the
         arrival-time field no longer tells where the front was.
+    max_step : float or None
+        Longest time step (time units of the flow), below the CFL step when smaller; None: the
+        CFL step alone.
     """
 
     normal: NormalScheme = ENO2
@@ -66,6 +70,7 @@ class Settings:
     flow_tolerance: float = 1e-5
     obstacle_margin: float = 1.0
     keep_levels: bool | None = None
+    max_step: float | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "normal", resolve("normal", self.normal))
@@ -86,6 +91,9 @@ class Settings:
         if not 0.0 <= float(self.obstacle_margin) <= 4.0:
             raise InvalidInput(f"Settings.obstacle_margin = {self.obstacle_margin!r}: must be in "
                                "[0, 4] cells")
+        if self.max_step is not None and not (math.isfinite(float(self.max_step))
+                                              and float(self.max_step) > 0):
+            raise InvalidInput(f"Settings.max_step = {self.max_step!r}: must be None or a time > 0")
         if self.keep_levels not in (None, True, False):
             raise InvalidInput(f"Settings.keep_levels = {self.keep_levels!r}: must be None, True or False")
         if not 0.0 < float(self.flow_tolerance) < 1.0:

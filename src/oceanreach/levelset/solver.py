@@ -165,7 +165,10 @@ def reach(
         vmax = sampler.speed_bound(t, t + h / F)
         # inside obstacles the front moves at their own speed only (Eq. 11)
         vobs = packed.max_speed(t, t + h / F) if packed else 0.0
-        return min(settings.cfl * h / max(F + vmax, np.sqrt(2.0) * F, vobs), t_max - t)
+        dt = settings.cfl * h / max(F + vmax, np.sqrt(2.0) * F, vobs)
+        if settings.max_step is not None:
+            dt = min(dt, settings.max_step)
+        return min(dt, t_max - t)
 
     t = t0 + disc.tau
     level = buffers[0].copy()  # the level set at the time levels, for the records

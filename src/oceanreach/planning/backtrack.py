@@ -20,16 +20,23 @@ from __future__ import annotations
 
 import numpy as np
 
+from oceanreach.errors import BacktrackFailure
 from oceanreach.levelset.result import ReachResult
+from oceanreach.levelset.start import signed_distance
 from oceanreach.planning.route import Route
 
 __all__ = ["arrival_gradient", "backtrack"]
+
+#: cells between the backtracked point at the start front's time and that front beyond which
+#: the route is lost (BacktrackFailure)
+MAX_GAP = 2.0
 
 
 
 def _axis_gradient(T: np.ndarray, axis: int, h: float) -> np.ndarray:
     """Derivative of T along one axis: centred where smooth, one-sided towards the smaller
-    (upwind) neighbour at kinks and next to unreached or land cells."""
+    (upwind) neighbour at kinks and next to unreached or land cells, and zero across a channel
+    one cell wide (land on both sides: the front cannot have come from either)."""
     Tm = np.full_like(T, np.nan)
     Tp = np.full_like(T, np.nan)
     if axis == 1:
@@ -48,7 +55,7 @@ def _axis_gradient(T: np.ndarray, axis: int, h: float) -> np.ndarray:
     g = np.where(kink, upwind, centred)
     g = np.where(np.isnan(dp), dm, g)
     g = np.where(np.isnan(dm), dp, g)
-    return g
+    return np.where(np.isnan(Tm) & np.isnan(Tp) & np.isfinite(T), 0.0, g)
 
 
 def arrival_gradient(result: ReachResult) -> tuple[np.ndarray, np.ndarray]:
@@ -81,6 +88,60 @@ def _into_water(grid, p: np.ndarray) -> np.ndarray:
             if d < best_d:
                 best, best_d = q, d
     return best
+
+
+def causal(T: np.ndarray, grid, speed: float, t_start: float, sweeps: int = 10_000) -> np.ndarray:
+    """``T`` without local minima outside the start front (``T <= t_start``, exact from the
+    rays): a cell reached no later than all its 8 neighbours is raised to
+    ``min over them of T + distance / speed`` (``speed`` = F + max |V|, the fastest the front
+    can cross to it), repeated until none is left.
+
+    A reachable cell away from the start is reached along a ray from a neighbour's side, so a
+    smooth field has no such minimum and is left exactly as it is. The discrete front can leave
+    them in channels a cell or two wide with a strong current along them: a pocket reached
+    before all its neighbours, where the gradient of T points nowhere out."""
+    T = np.array(T, dtype=float, copy=True)
+    ny, nx = T.shape
+    hx, hy = grid.dx, grid.dy
+    offsets = [(dj, di, np.hypot(di * hx, dj * hy) / speed) for dj in (-1, 0, 1) for di in (-1, 0, 1)
+               if dj or di]
+    fixed = ~np.isfinite(T) | (T <= t_start)
+    big = np.inf
+    for _ in range(sweeps):
+        P = np.pad(np.where(np.isfinite(T), T, big), 1, constant_values=big)
+        lower = np.full_like(T, big)
+        least = np.full_like(T, big)
+        for dj, di, cost in offsets:
+            nb = P[1 + dj:1 + dj + ny, 1 + di:1 + di + nx]
+            least = np.minimum(least, nb)
+            lower = np.minimum(lower, nb + cost)
+        bad = ~fixed & (T <= least) & np.isfinite(least)
+        if not bad.any():
+            break
+        T[bad] = lower[bad]
+    return T
+
+
+def _reanchor(grid, T: np.ndarray, p: np.ndarray, t: float, lag: float) -> np.ndarray:
+    """``p``, or — when the field says the front reached ``p`` more than ``lag`` after ``t``
+    (the route is ahead of the front, which happens in channels a cell or two wide, where the
+    discrete field has local minima the gradient cannot lead out of) — the centre of the
+    nearest water cell within two cells reached by ``t`` (the latest such arrival first)."""
+    i = int(np.clip((p[0] - grid.x[0]) / grid.dx, 0, grid.nx - 1))
+    j = int(np.clip((p[1] - grid.y[0]) / grid.dy, 0, grid.ny - 1))
+    here = T[j, i]
+    if np.isfinite(here) and here <= t + lag:
+        return p
+    j0, j1, i0, i1 = max(j - 2, 0), min(j + 3, grid.ny), max(i - 2, 0), min(i + 3, grid.nx)
+    block = T[j0:j1, i0:i1]
+    ok = np.isfinite(block) & (block <= t)
+    if not ok.any():
+        return p
+    jj, ii = np.nonzero(ok)
+    xc, yc = grid.xc[i0 + ii], grid.yc[j0 + jj]
+    d = np.hypot(xc - p[0], yc - p[1])
+    k = int(np.lexsort((d, -block[jj, ii]))[0])
+    return np.array([xc[k], yc[k]])
 
 
 def _out_of_obstacles(obstacles, p: np.ndarray, t: float, clearance: float) -> np.ndarray:
@@ -202,12 +263,14 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
     levels = result.history is not None
     if levels:
         field = _Levels(grid, result.history)
-    else:
-        gx, gy = arrival_gradient(result)
-        field = _Untimed(_Field(grid, result.arrival, gx, gy))
     t_disc = disc.t0 + disc.tau
+    vmax = flow.max_speed(result.t0, arrival_time) or 0.0
+    arrival = result.arrival
+    if not levels:
+        arrival = causal(arrival, grid, F + vmax, t_disc)
+        gx, gy = _axis_gradient(arrival, 1, grid.dx), _axis_gradient(arrival, 0, grid.dy)
+        field = _Untimed(_Field(grid, arrival, gx, gy))
     if step is None:
-        vmax = flow.max_speed(result.t0, arrival_time) or 0.0
         step = 0.5 * min(grid.dx, grid.dy) / (F + vmax)
 
     def vel(p, t):
@@ -232,6 +295,7 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
         n_prev = np.array(goal) - np.array(result.start)
         n_prev = n_prev / max(np.hypot(*n_prev), 1e-300)
     cell = min(grid.dx, grid.dy)
+    lag = 2.0 * cell / F  # ahead of the field by more than this: re-anchor (_reanchor)
     ts, ps = [t], [p.copy()]
     forced = first
     while t > t_disc + 1e-9 * step:
@@ -257,6 +321,8 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
             move = (Tp if levels else Tp - t) * np.array([ax, ay]) / g2
             size = float(np.hypot(*move))
             p = p - (move if size <= cell else move * (cell / size))
+        if not levels:
+            p = _reanchor(grid, arrival, p, t, lag)
         if result.obstacles:
             p = _out_of_obstacles(result.obstacles, p, t, 0.5 * cell)
         p = _into_water(grid, p)
@@ -265,6 +331,13 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
         ps.append(p.copy())
     # inside the start front: the characteristic (the exact optimal route) ending there
     # (its end point, on the front, is replaced by the backtracked point at the same time)
+    gap = abs(float(signed_distance(disc.polygon, ps[-1][None])[0]))
+    if gap > MAX_GAP * cell:
+        raise BacktrackFailure(
+            f"route {name!r}: backtracking from the goal reached the start front's time "
+            f"{t_disc:g} {gap / cell:.1f} cells away from that front (at ({ps[-1][0]:g}, "
+            f"{ps[-1][1]:g})); the arrival-time field cannot be followed there (a passage "
+            "narrower than the grid resolves?): refine the grid")
     ray_t, ray_xy, ray_heading = disc.track(ps[-1])
     n_ray = ray_t.size - 1
     ray_t, ray_xy, ray_heading = ray_t[:-1], ray_xy[:-1], ray_heading[:-1]

@@ -98,7 +98,13 @@ def _geo(spec: S.Spec, progress):
             coast = Coastline.load(region, d.coastline)
         except InvalidInput as exc:
             raise ScenarioError(f"domain.coastline = {d.coastline!r}: {exc}") from None
-    grid = region.grid(land=coast)
+    # the planning grid's land: the polygons at the cell centres, with water cells that touch
+    # only at a corner separated (the front would leak through the corner; see close_corner_gaps)
+    grid = region.grid()
+    if coast is not None:
+        from oceanreach.geo.coastline import close_corner_gaps
+
+        grid = region.grid(land=close_corner_gaps(coast.land_mask(grid, region.projection)))
     start = np.datetime64(spec.start_date.replace(tzinfo=None) if spec.start_date.tzinfo is None
                           else spec.start_date.astimezone(_UTC).replace(tzinfo=None), "ms")
     return Geo(region=region, projection=region.projection, coastline=coast, start_date=start), grid
@@ -186,7 +192,7 @@ def _currents(spec, f: S.CurrentsFlow, geo: Geo, grid: Grid, base: Path, progres
         attrs={**{k: v for k, v in ds.attrs.items() if isinstance(v, str | int | float)}},
     )
     try:
-        return GriddedFlow(out), out
+        return GriddedFlow(_padded(out, out["u"].values, out["v"].values)), out
     except InvalidInput as exc:
         raise ScenarioError(f"flow ({f.path}): {exc}") from None
 
@@ -229,19 +235,23 @@ def _geo_ocean(spec, f: S.OceanModelFlow, geo: Geo, grid: Grid, progress):
     if land.any():
         _, (jj, ii) = ndimage.distance_transform_edt(land, return_indices=True)
         u, v = u[:, jj, ii], v[:, jj, ii]
-    # one more line of cells on every side (edge values): the planning grid's cells reach the
-    # box's edge, half a model cell beyond the model's outermost centres
+    return GriddedFlow(_padded(ds, u, v)), ds
+
+
+def _padded(ds, u: np.ndarray, v: np.ndarray):
+    """``u``, ``v`` (time, y, x) at the cell centres of ``ds`` with one more line of cells on
+    every side (edge values): a planning grid's cells reach the box's edge, half a cell beyond
+    the outermost centres of the data."""
     import xarray as xr
 
     x, y = np.asarray(ds["x"], dtype=float), np.asarray(ds["y"], dtype=float)
     pad = ((0, 0), (1, 1), (1, 1))
-    filled = xr.Dataset(
+    return xr.Dataset(
         {name: (("time", "y", "x"), np.pad(a, pad, mode="edge"), ds[name].attrs)
          for name, a in (("u", u), ("v", v))},
         coords={"time": ds["time"], "x": ("x", np.r_[2 * x[0] - x[1], x, 2 * x[-1] - x[-2]], ds["x"].attrs),
                 "y": ("y", np.r_[2 * y[0] - y[1], y, 2 * y[-1] - y[-2]], ds["y"].attrs)},
         attrs=ds.attrs)
-    return GriddedFlow(filled), ds
 
 
 # ---- flow ---------------------------------------------------------------------------------

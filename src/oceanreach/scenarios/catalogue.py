@@ -110,13 +110,16 @@ def _expand(doc, parts) -> list[list]:
 
 
 def _section_default(parts):
-    """``["simulate"]`` -> ``["planning", "simulate"]``: a key of one section, absent from the file."""
+    """``["simulate"]`` or ``["planning", "simulate"]`` -> ``["planning", "simulate"]``: a key of
+    a section absent from the file."""
     from oceanreach.scenarios import schema as S
 
+    sections = {"planning": S.Planning, "outputs": S.Outputs, "domain": S.Domain}
+    if len(parts) == 2 and parts[0] in sections and parts[1] in sections[parts[0]].model_fields:
+        return list(parts)
     if len(parts) != 1:
         return None
-    hits = [name for name, model in (("planning", S.Planning), ("outputs", S.Outputs), ("domain", S.Domain))
-            if parts[0] in model.model_fields]
+    hits = [name for name, model in sections.items() if parts[0] in model.model_fields]
     return [hits[0], parts[0]] if len(hits) == 1 else None
 
 

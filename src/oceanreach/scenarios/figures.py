@@ -29,8 +29,30 @@ def _ffmpeg() -> bool:
         return False
 
 
+def _panel_times(t0: float, t1: float, geo) -> np.ndarray:
+    """Four times from release to the last arrival; on maps rounded to the hour (dated titles)."""
+    times = np.linspace(t0, t1, 5)[1:]
+    if geo is not None and t1 - t0 > 4 * 86400.0:
+        times = np.clip(np.round(times / 3600.0) * 3600.0, t0, t1)
+    return times
+
+
+def _formation_title(spec, f, r, geo) -> str:
+    from oceanreach.viz.labels import date_text, duration_words
+
+    what = f"N = {f.N}" if f.N is not None else f"{len(f.times)} optimisations"
+    if geo is None:
+        tu = "" if spec.units == "nondimensional" else " s"
+        return (f"{spec.name}, formation {f.name}: {what}, released at t = {f.leader.release:g}{tu}; "
+                f"leader arrives after {r.leader.duration:.4g}{tu}")
+    return (f"{spec.name}, formation {f.name}: {what}, released {date_text(f.leader.release, geo)}; "
+            f"leader arrives after {duration_words(r.leader.duration)} "
+            f"({date_text(r.leader.arrival_time, geo)})")
+
+
 def draw(folder: Path, problem, *, plans: dict) -> list[Path]:
-    """Draw the figures of ``plans`` into ``folder``; returns the paths written."""
+    """Draw the figures of ``plans`` into ``folder``; returns the paths written. Geographic
+    scenarios (``problem.geo``) get maps: coastline, graticule, scale bar, dates, cm/s."""
     import matplotlib
 
     matplotlib.use("Agg", force=False)
@@ -38,22 +60,21 @@ def draw(folder: Path, problem, *, plans: dict) -> list[Path]:
 
     from oceanreach.viz import plot_avoidance, plot_formation, plot_plan, save_animation, save_figure
 
-    spec, grid, flow, obs = problem.spec, problem.grid, problem.flow, problem.obstacles
+    spec, grid, flow, obs, geo = problem.spec, problem.grid, problem.flow, problem.obstacles, problem.geo
     out, written = Path(folder), []
     aware, blind = plans["aware"], plans["blind"]
-    tu = "" if spec.units == "nondimensional" else " s"
     if spec.outputs.figure and aware:
         if obs:
             t0 = min(r.t0 for r in aware)
             t1 = max(r.arrival_time for r in aware)
-            fig = plot_avoidance(flow, grid, aware, obs, np.linspace(t0, t1, 5)[1:],
-                                 blind=blind or None,
+            fig = plot_avoidance(flow, grid, aware, obs, _panel_times(t0, t1, geo),
+                                 blind=blind or None, geo=geo,
                                  title=f"{spec.name}: time-optimal routes among {len(obs)} obstacles"
                                        + (" (dashed: ignoring them)" if blind else ""))
             path = out / "routes.png"
         else:
             first = next(s for s in plans["solves"] if not s["label"].startswith("formation"))
-            ax = plot_plan(first["result"], aware, geo=problem.geo)
+            ax = plot_plan(first["result"], aware, geo=geo)
             fig = ax.figure
             path = out / "plan.png"
         save_figure(fig, path, dpi=spec.outputs.dpi)
@@ -63,11 +84,8 @@ def draw(folder: Path, problem, *, plans: dict) -> list[Path]:
         for g in plans["formations"]:
             f, r = g["spec"], g["result"]
             name = "formation.png" if len(plans["formations"]) == 1 else f"formation-{f.name}.png"
-            fig = plot_formation(r, flow, grid, title=(
-                f"{spec.name}, formation {f.name}: "
-                + (f"N = {f.N}" if f.N is not None else f"{len(f.times)} optimisations")
-                + f", released at t = {f.leader.release:g}{tu}; leader arrives after "
-                  f"{r.leader.duration:.4g}{tu}"))
+            fig = plot_formation(r, flow, grid, title=_formation_title(spec, f, r, geo), geo=geo,
+                                 obstacles=obs)
             save_figure(fig, out / name, dpi=spec.outputs.dpi)
             plt.close(fig)
             written.append(out / name)
@@ -80,7 +98,7 @@ def draw(folder: Path, problem, *, plans: dict) -> list[Path]:
             for suffix in (".gif", ".mp4") if _ffmpeg() else (".gif",):
                 path = save_animation(out / f"routes{suffix}", flow, grid, routes, obs, t0, t1,
                                       blind=blind or None, frames=spec.outputs.frames, fps=spec.outputs.fps,
-                                      title=f"{spec.name}: fronts and vehicles", fronts=fronts)
+                                      title=f"{spec.name}: fronts and vehicles", fronts=fronts, geo=geo)
                 written.append(path)
     return written
 

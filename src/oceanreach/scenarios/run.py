@@ -34,7 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
-from oceanreach.errors import InvalidInput
+from oceanreach.errors import InvalidInput, UnreachableGoal
 from oceanreach.io.outputs import reach_dataset, write_netcdf, write_routes_csv, write_summary
 from oceanreach.levelset.settings import Settings
 from oceanreach.planning.plan import plan_many
@@ -154,6 +154,8 @@ def _plan(problem: Problem, report) -> dict:
     spec, grid, flow, obs = problem.spec, problem.grid, problem.flow, problem.obstacles
     p = spec.planning
     settings = Settings.preset(p.preset)
+    if p.max_step is not None:
+        settings = settings.replace(max_step=p.max_step)
     aware, blind, unreached, solves = [], [], [], []
     for k, idx in enumerate(problem.groups):
         vs = [spec.vehicles[i] for i in idx]
@@ -163,8 +165,12 @@ def _plan(problem: Problem, report) -> dict:
                       names=[v.name for v in vs], unreachable=p.unreachable)
         label = f"solve-{k + 1}"
         who = ", ".join(v.name for v in vs[:4]) + (f" and {len(vs) - 4} more" if len(vs) > 4 else "")
-        routes = plan_many(flow, grid, obstacles=obs, progress=report.front(
-            f"front for {who}" + (" among obstacles" if obs else "")), **common)
+        try:
+            routes = plan_many(flow, grid, obstacles=obs, progress=report.front(
+                f"front for {who}" + (" among obstacles" if obs else "")), **common)
+        except UnreachableGoal as exc:
+            raise UnreachableGoal(f"vehicles {who}: {exc} (planning.t_max, or the end of the "
+                                  "currents, limits the mission)", result=exc.result) from None
         unreached += [v.name for v, r in zip(vs, routes, strict=True) if r is None]
         if p.compare_blind:
             free = plan_many(flow, grid, progress=report.front("front ignoring the obstacles"), **common)

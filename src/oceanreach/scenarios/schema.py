@@ -356,6 +356,7 @@ class Formation(Section):
 class Planning(Section):
     preset: Literal["fast", "default", "accurate"] = "default"
     t_max: Annotated[Time, Field(gt=0)] | None = None  # latest arrival time (absolute)
+    max_step: Annotated[Time, Field(gt=0)] | None = None  # longest time step (default: the CFL step)
     simulate: Flag = True  # re-simulate every heading schedule open-loop (miss distance)
     compare_blind: Flag = False  # also plan ignoring the obstacles ("-blind" routes)
     unreachable: Literal["raise", "skip"] = "raise"

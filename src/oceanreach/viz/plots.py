@@ -7,24 +7,38 @@ the axes and returns them, so the plots compose::
     plot_fronts(result, [1, 2, 3], ax=ax)
     plot_route(route, ax=ax)
 
+Given ``geo=`` (the ``problem.geo`` of a geographic scenario), the same plots make a map: land
+from the coastline polygons, a lon/lat graticule, a scale bar (:mod:`oceanreach.viz.geo`),
+speeds in cm/s and times as dates or days (:mod:`oceanreach.viz.labels`).
+
 :mod:`oceanreach.viz.plan` draws the usual composite and writes figures atomically. Only
 this subpackage imports matplotlib; the core of :mod:`oceanreach` never imports it.
 """
 
 from __future__ import annotations
 
-import warnings
-
-import matplotlib.patheffects as path_effects
 import numpy as np
 from matplotlib.colors import ListedColormap
 from matplotlib.contour import ContourSet
 
-with warnings.catch_warnings():
-    # cmocean 3.0 builds its maps with ListedColormap(..., N=...), deprecated in matplotlib 3.11
-    warnings.filterwarnings("ignore", message="Passing 'N' to ListedColormap",
-                            category=DeprecationWarning)
-    import cmocean
+from oceanreach.viz import labels as L
+from oceanreach.viz import style as S
+from oceanreach.viz.geo import coastline_of, decorate_map
+from oceanreach.viz.routes import plot_obstacles, plot_route
+from oceanreach.viz.style import (
+    FLOW_GID,
+    FRONT_GID,
+    LAND_COLOR,
+    ROUTE_COLORS,
+    ROUTE_GID,
+    cmocean,
+    colorbar,
+    frame,
+    halo,
+    lightened,
+    new_axes,
+    speed_units,
+)
 
 __all__ = [
     "ROUTE_COLORS",
@@ -34,118 +48,94 @@ __all__ = [
     "plot_land",
     "plot_obstacles",
     "plot_route",
+    "speed_range",
 ]
 
-#: Colours given to successive routes drawn on one axes. They avoid the greens and yellows of
-#: ``cmocean.cm.speed`` so that routes stand out over a current-speed map.
-ROUTE_COLORS = (
-    "#d62728",  # red
-    "#1f4eb4",  # blue
-    "#9d33c4",  # purple
-    "#ff7f0e",  # orange
-    "#e7298a",  # magenta
-    "#00a5c8",  # cyan
-    "#8c564b",  # brown
-    "#4d4d4d",  # dark grey
-)
-
-LAND_COLOR = "0.82"
-_ROUTE_GID = "oceanreach-route"
-_FRONT_GID = "oceanreach-fronts"
+# the names the other viz modules have imported from here
+_ROUTE_GID, _FRONT_GID = ROUTE_GID, FRONT_GID
+_axes, _frame, _colorbar, _halo, _fmt, _speed_units = new_axes, frame, colorbar, halo, L.fmt, speed_units
 
 
-# ---------------------------------------------------------------------------- helpers
-def _axes(ax, grid=None):
-    """Return ``ax``, or the axes of a new figure sized to the grid's aspect ratio."""
-    if ax is not None:
-        return ax
-    import matplotlib.pyplot as plt
-
-    width = 9.0
-    if grid is None:
-        height = 4.5
-    else:
-        ratio = (grid.y[1] - grid.y[0]) / (grid.x[1] - grid.x[0])
-        height = float(np.clip(0.85 * width * ratio + 0.9, 3.0, 10.0))
-    _, ax = plt.subplots(figsize=(width, height))
-    return ax
+def _velocity(flow, grid, t):
+    """``X, Y, u, v, invalid`` at the cell centres; ``invalid`` marks NaN currents and land."""
+    X, Y = np.meshgrid(grid.xc, grid.yc)
+    u, v = flow.velocity(X, Y, float(t))
+    shape = (grid.ny, grid.nx)
+    u = np.array(np.broadcast_to(np.asarray(u, dtype=float), shape))
+    v = np.array(np.broadcast_to(np.asarray(v, dtype=float), shape))
+    invalid = ~(np.isfinite(u) & np.isfinite(v)) | ~grid.water
+    return X, Y, u, v, invalid
 
 
-def _frame(ax, grid) -> None:
-    """Equal aspect, the grid's extent and x/y labels."""
-    ax.set_xlim(*grid.x)
-    ax.set_ylim(*grid.y)
-    ax.set_aspect("equal")
-    if not ax.get_xlabel():
-        ax.set_xlabel("x")
-    if not ax.get_ylabel():
-        ax.set_ylabel("y")
+def _speed_scale(geo) -> tuple[float, str | None]:
+    # geographic flows are in m/s; their maps show cm/s as the paper's do
+    return (100.0, "cm/s") if geo is not None else (1.0, None)
 
 
-def _colorbar(ax, mappable, label: str):
-    """A colour bar beside ``ax`` exactly as tall as the drawn axes (also at equal aspect)."""
-    cax = ax.inset_axes([1.02, 0.0, 0.025, 1.0])
-    cbar = ax.figure.colorbar(mappable, cax=cax)
-    cbar.set_label(label)
-    return cbar
+def speed_range(flow, grid, times, geo=None) -> tuple[float, float]:
+    """The colour range of the current speed over ``times``, in the units drawn (cm/s on maps).
+
+    The smallest to the largest speed over the water; from 0 on geographic maps. A current of
+    one speed everywhere (a uniform current) gets 0 to twice that speed rather than a
+    degenerate range.
+    """
+    scale, _ = _speed_scale(geo)
+    lo, hi = np.inf, -np.inf
+    for t in np.atleast_1d(np.asarray(times, dtype=float)):
+        _, _, u, v, invalid = _velocity(flow, grid, t)
+        s = scale * np.hypot(u, v)[~invalid]
+        if s.size:
+            lo, hi = min(lo, float(s.min())), max(hi, float(s.max()))
+    if not np.isfinite(hi):
+        return 0.0, 1.0
+    if hi - lo <= 1e-6 * max(abs(hi), abs(lo)):
+        return 0.0, (2.0 * hi if hi > 0 else 1.0)
+    return (0.0 if geo is not None else lo), hi
 
 
-def _fmt(t: float) -> str:
-    return f"{float(t):.4g}"
+def _filled(a: np.ndarray, invalid: np.ndarray) -> np.ndarray:
+    """``a`` with its invalid cells set to the nearest valid value (for colour under land)."""
+    if not invalid.any() or invalid.all():
+        return np.where(invalid, 0.0, a)
+    from scipy.ndimage import distance_transform_edt
+
+    idx = distance_transform_edt(invalid, return_distances=False, return_indices=True)
+    return a[tuple(idx)]
 
 
-def _halo(width: float, color: str = "white", alpha: float = 0.9) -> list:
-    return [path_effects.Stroke(linewidth=width, foreground=color, alpha=alpha),
-            path_effects.Normal()]
-
-
-def _lightened(cmap, amount: float):
-    """``cmap`` mixed with white: ``amount`` 0 leaves it, 1 makes it white."""
-    import matplotlib as mpl
-
-    cmap = mpl.colormaps[cmap] if isinstance(cmap, str) else cmap
-    amount = float(np.clip(amount, 0.0, 1.0))
-    colors = cmap(np.linspace(0.0, 1.0, 256))
-    colors[:, :3] = colors[:, :3] * (1.0 - amount) + amount
-    return ListedColormap(colors, name=f"{cmap.name}_light")
-
-
-def _speed_units(flow) -> str | None:
-    for name in ("units", "speed_units"):
-        units = getattr(flow, name, None)
-        if isinstance(units, str) and units.strip():
-            return units.strip()
-    return None
-
-
-def plot_land(grid, ax=None, color=LAND_COLOR):
-    """Draw the land cells of a grid in light grey.
+def plot_land(grid, ax=None, color=LAND_COLOR, *, geo=None):
+    """Draw the land: the grid's land cells in light grey, or on a map (``geo`` given) the
+    coastline polygons with a graticule and a scale bar (:func:`~oceanreach.viz.geo.decorate_map`).
 
     Parameters
     ----------
     grid : oceanreach.Grid
-        The planning grid; nothing is drawn when ``grid.land`` is None.
+        The planning grid; nothing is drawn when ``grid.land`` is None (and no ``geo``).
     ax : matplotlib.axes.Axes, optional
         Axes to draw into; a new figure is made when None.
     color : color, optional
         Fill colour of the land cells.
+    geo : object, optional
+        The geographic frame (``problem.geo``) that makes the axes a map.
 
     Returns
     -------
     matplotlib.axes.Axes
         The axes drawn into.
     """
-    ax = _axes(ax, grid)
-    if grid.land is not None and np.any(grid.land):
+    ax = new_axes(ax, grid)
+    if coastline_of(geo) is None and grid.land is not None and np.any(grid.land):
         land = np.ma.masked_where(~grid.land, np.ones(grid.land.shape))
         ax.pcolormesh(grid.xf, grid.yf, land, cmap=ListedColormap([color]), vmin=0, vmax=1,
-                      shading="flat", zorder=2.5, rasterized=True, label="land")
-    _frame(ax, grid)
+                      shading="flat", zorder=2.5, rasterized=True)
+    frame(ax, grid)
+    if geo is not None:
+        decorate_map(ax, geo, grid)
     return ax
 
 
 def plot_flow(flow, grid, t, ax=None, streamlines=True, cmap=cmocean.cm.speed, colorbar=True,
-              lighten=0.0):
+              lighten=0.0, *, geo=None, vmin=None, vmax=None):
     """Draw the current speed ``|V|`` at time ``t``, with streamlines or arrows and land.
 
     Parameters
@@ -164,35 +154,44 @@ def plot_flow(flow, grid, t, ax=None, streamlines=True, cmap=cmocean.cm.speed, c
         Colour map of the speed; a perceptually uniform cmocean map by default.
     colorbar : bool, optional
         Add a colour bar labelled "current speed" with the flow's ``units`` (or
-        ``speed_units``) attribute, or "(flow units)" when it has neither.
+        ``speed_units``) attribute, or "(flow units)" when it has neither; "(cm/s)" on maps.
     lighten : float, optional
         Fraction (0 to 1) of white mixed into the colour map; a paler map lets lines drawn
         over it read better.
+    geo : object, optional
+        The geographic frame (``problem.geo``): the axes become a map (:func:`plot_land`), the
+        speed (m/s) is drawn in cm/s and runs on under the coastline polygons.
+    vmin, vmax : float, optional
+        Colour range in the units drawn; by default :func:`speed_range` at ``t``.
 
     Returns
     -------
     matplotlib.axes.Axes
-        The axes drawn into.
+        The axes drawn into; the speed is a mesh with gid ``"oceanreach-flow-speed"``.
     """
-    ax = _axes(ax, grid)
+    ax = new_axes(ax, grid)
     if lighten:
-        cmap = _lightened(cmap, lighten)
-    X, Y = np.meshgrid(grid.xc, grid.yc)
-    u, v = flow.velocity(X, Y, float(t))
-    shape = (grid.ny, grid.nx)
-    u = np.array(np.broadcast_to(np.asarray(u, dtype=float), shape))
-    v = np.array(np.broadcast_to(np.asarray(v, dtype=float), shape))
-    invalid = ~(np.isfinite(u) & np.isfinite(v)) | ~grid.water
-    speed = np.ma.masked_where(invalid, np.hypot(u, v))
-    if np.any(invalid):
-        mesh = ax.pcolormesh(grid.xf, grid.yf, speed, cmap=cmap, shading="flat", zorder=1,
-                             rasterized=True)
+        cmap = lightened(cmap, lighten)
+    X, Y, u, v, invalid = _velocity(flow, grid, t)
+    scale, units = _speed_scale(geo)
+    lo, hi = speed_range(flow, grid, [t], geo) if vmin is None or vmax is None else (vmin, vmax)
+    lo, hi = (lo if vmin is None else vmin), (hi if vmax is None else vmax)
+    speed = scale * np.hypot(u, v)
+    xe = np.concatenate([[grid.x[0]], grid.xc, [grid.x[1]]])
+    ye = np.concatenate([[grid.y[0]], grid.yc, [grid.y[1]]])
+    if coastline_of(geo) is not None:
+        # the polygons cover the land: colour runs on beneath them instead of stopping at the
+        # cells, whose staircase would show wherever the coast cuts a cell
+        nan = ~(np.isfinite(u) & np.isfinite(v))
+        mesh = ax.pcolormesh(xe, ye, np.pad(_filled(speed, nan), 1, mode="edge"), cmap=cmap,
+                             vmin=lo, vmax=hi, shading="gouraud", zorder=1, rasterized=True)
+    elif np.any(invalid):
+        mesh = ax.pcolormesh(grid.xf, grid.yf, np.ma.masked_where(invalid, speed), cmap=cmap,
+                             vmin=lo, vmax=hi, shading="flat", zorder=1, rasterized=True)
     else:  # smooth between the cell centres; edge values repeated out to the domain edges
-        xe = np.concatenate([[grid.x[0]], grid.xc, [grid.x[1]]])
-        ye = np.concatenate([[grid.y[0]], grid.yc, [grid.y[1]]])
-        mesh = ax.pcolormesh(xe, ye, np.pad(speed.filled(), 1, mode="edge"), cmap=cmap,
+        mesh = ax.pcolormesh(xe, ye, np.pad(speed, 1, mode="edge"), cmap=cmap, vmin=lo, vmax=hi,
                              shading="gouraud", zorder=1, rasterized=True)
-    mesh.set_gid("oceanreach-flow-speed")
+    mesh.set_gid(FLOW_GID)
     u0 = np.where(invalid, 0.0, u)
     v0 = np.where(invalid, 0.0, v)
     if np.any(~invalid):
@@ -203,18 +202,19 @@ def plot_flow(flow, grid, t, ax=None, streamlines=True, cmap=cmocean.cm.speed, c
             step_x = max(1, grid.nx // 24)
             step_y = max(1, grid.ny // max(1, round(24 * grid.ny / grid.nx)))
             sl = (slice(step_y // 2, None, step_y), slice(step_x // 2, None, step_x))
-            ax.quiver(X[sl], Y[sl], u0[sl], v0[sl], color="0.15", zorder=1.5, width=0.002,
-                      angles="xy", pivot="middle")
-    plot_land(grid, ax=ax)
+            keep = ~invalid[sl]
+            ax.quiver(X[sl][keep], Y[sl][keep], u0[sl][keep], v0[sl][keep], color="0.15", zorder=1.5,
+                      width=0.002, angles="xy", pivot="middle")
+    plot_land(grid, ax=ax, geo=geo)
     if colorbar:
-        units = _speed_units(flow)
-        _colorbar(ax, mesh, f"current speed ({units})" if units else "current speed (flow units)")
-    _frame(ax, grid)
+        units = units or speed_units(flow)
+        S.colorbar(ax, mesh, f"current speed ({units})" if units else "current speed (flow units)")
+    frame(ax, grid)
     return ax
 
 
 # ---------------------------------------------------------------------------- fronts & arrival
-def plot_fronts(result, times, ax=None, color="black", linewidth=0.8, labels=True, halo=True):
+def plot_fronts(result, times, ax=None, color="black", linewidth=0.8, labels=True, halo=True, *, geo=None):
     """Draw the reachability fronts ``T(x) = t`` at the given times, labelled inline.
 
     Parameters
@@ -230,9 +230,12 @@ def plot_fronts(result, times, ax=None, color="black", linewidth=0.8, labels=Tru
     linewidth : float, optional
         Line width in points.
     labels : bool, optional
-        Label each front with its time along the line.
+        Label each front along the line: with its time (``t=2``), or on a map (``geo`` given)
+        with the time since release (``1.5 d``, ``12 h``).
     halo : bool, optional
         Draw a thin white outline under the lines so they stay visible on dark backgrounds.
+    geo : object, optional
+        The geographic frame (``problem.geo``).
 
     Returns
     -------
@@ -240,28 +243,29 @@ def plot_fronts(result, times, ax=None, color="black", linewidth=0.8, labels=Tru
         The axes drawn into. The fronts are one :class:`~matplotlib.contour.ContourSet` whose
         ``levels`` are the times (gid ``"oceanreach-fronts"``).
     """
-    ax = _axes(ax, result.grid)
+    ax = new_axes(ax, result.grid)
     times = np.unique(np.atleast_1d(np.asarray(times, dtype=float)))
     if times.size:
         lines = result.fronts(times)
         allsegs = [[np.asarray(seg, dtype=float) for seg in level if len(seg) >= 2]
                    for level in lines]
         cs = ContourSet(ax, times, allsegs, colors=[color], linewidths=linewidth, zorder=3)
-        cs.set_gid(_FRONT_GID)
+        cs.set_gid(FRONT_GID)
         if halo:
-            cs.set_path_effects(_halo(linewidth + 1.6, alpha=0.75))
+            cs.set_path_effects(S.halo(linewidth + 1.6, alpha=0.75))
         if labels and any(allsegs):
-            texts = ax.clabel(cs, fmt=lambda t: f"t={_fmt(t)}", fontsize=8, inline=True,
-                              inline_spacing=2)
+            t0 = float(result.t0)
+            texts = ax.clabel(cs, fmt=(lambda t: L.duration_short(t - t0)) if geo is not None
+                              else (lambda t: f"t={L.fmt(t)}"), fontsize=8, inline=True, inline_spacing=2)
             for text in texts:
                 text.set_color(color)
                 if halo:
-                    text.set_path_effects(_halo(2.0, alpha=0.85))
-    _frame(ax, result.grid)
+                    text.set_path_effects(S.halo(2.0, alpha=0.85))
+    frame(ax, result.grid)
     return ax
 
 
-def plot_arrival_time(result, ax=None, cmap=cmocean.cm.thermal, levels=20, colorbar=True):
+def plot_arrival_time(result, ax=None, cmap=cmocean.cm.thermal, levels=20, colorbar=True, *, geo=None):
     """Draw the first-arrival-time field as filled contours with a colour bar.
 
     Parameters
@@ -273,10 +277,12 @@ def plot_arrival_time(result, ax=None, cmap=cmocean.cm.thermal, levels=20, color
     cmap : matplotlib colormap, optional
         Colour map of the arrival time.
     levels : int or sequence of float, optional
-        Number of contour levels, or the levels themselves.
+        Number of contour levels, or the levels themselves (days after release on maps).
     colorbar : bool, optional
         Add a colour bar labelled "arrival time" (with the flow's ``time_units`` if it has
-        that attribute).
+        that attribute; in days after release on maps).
+    geo : object, optional
+        The geographic frame (``problem.geo``): a map, with the time in days after release.
 
     Returns
     -------
@@ -284,8 +290,15 @@ def plot_arrival_time(result, ax=None, cmap=cmocean.cm.thermal, levels=20, color
         The axes drawn into.
     """
     grid = result.grid
-    ax = _axes(ax, grid)
-    T = np.ma.masked_invalid(np.asarray(result.arrival, dtype=float))
+    ax = new_axes(ax, grid)
+    T = np.asarray(result.arrival, dtype=float)
+    if geo is not None:
+        T = (T - float(result.t0)) / L.DAY
+    if coastline_of(geo) is not None and grid.land is not None and np.isfinite(T).any():
+        # as for the speed: colour runs on under the coastline polygons (land cells take the
+        # nearest arrival time); water never reached stays blank
+        T = np.where(grid.land, _filled(T, ~np.isfinite(T)), T)
+    T = np.ma.masked_invalid(T)
     if T.count() >= 2 and np.ptp(T.compressed()) > 0:
         # values at the cell centres, the edge ones repeated out to the domain edges
         xe = np.concatenate([[grid.x[0]], grid.xc, [grid.x[1]]])
@@ -293,95 +306,14 @@ def plot_arrival_time(result, ax=None, cmap=cmocean.cm.thermal, levels=20, color
         Te = np.ma.masked_invalid(np.pad(T.filled(np.nan), 1, mode="edge"))
         cs = ax.contourf(xe, ye, Te, levels=levels, cmap=cmap, zorder=1)
         if colorbar:
-            units = getattr(result.flow, "time_units", None)
-            _colorbar(ax, cs, f"arrival time ({units})" if units else "arrival time")
+            if geo is not None:
+                release = (f", {L.date_text(result.t0, geo)}" if L.start_date(geo) is not None else "")
+                label = f"arrival time (days after release{release})"
+            else:
+                units = getattr(result.flow, "time_units", None)
+                label = f"arrival time ({units})" if units else "arrival time"
+            S.colorbar(ax, cs, label)
     ax.plot(*result.start, marker="o", ms=7, mfc="white", mec="black", ls="none", zorder=5)
-    plot_land(grid, ax=ax)
-    _frame(ax, grid)
-    return ax
-
-
-# ---------------------------------------------------------------------------- routes
-def plot_route(route, ax=None, color=None, label=None, markers=True, heading_every=None):
-    """Draw a route: its path, a start marker (circle) and a goal marker (star).
-
-    Parameters
-    ----------
-    route : oceanreach.Route
-        The route to draw.
-    ax : matplotlib.axes.Axes, optional
-        Axes to draw into; a new figure is made when None.
-    color : color, optional
-        Colour of the route; by default the next of :data:`ROUTE_COLORS` not yet used by a
-        route on these axes, so that each vehicle gets its own colour.
-    label : str, optional
-        Legend label; by default the route's name and arrival time.
-    markers : bool, optional
-        Draw the start (circle) and goal (star) markers.
-    heading_every : int, optional
-        Draw an arrow of the vehicle's heading (its velocity through the water) at every
-        ``heading_every``-th point of the route.
-
-    Returns
-    -------
-    matplotlib.axes.Axes
-        The axes drawn into. The path is a :class:`~matplotlib.lines.Line2D` with gid
-        ``"oceanreach-route"``.
-    """
-    ax = _axes(ax)
-    if color is None:
-        n = sum(1 for line in ax.get_lines() if line.get_gid() == _ROUTE_GID)
-        color = ROUTE_COLORS[n % len(ROUTE_COLORS)]
-    if label is None:
-        label = f"{route.name} (arrives t = {_fmt(route.arrival_time)})"
-    xy = np.asarray(route.xy, dtype=float)
-    (line,) = ax.plot(xy[:, 0], xy[:, 1], color=color, lw=2.0, label=label, zorder=4,
-                      solid_capstyle="round", path_effects=_halo(3.6))
-    line.set_gid(_ROUTE_GID)
-    if markers:
-        ax.plot(*route.start, marker="o", ms=8, mfc="white", mec=color, mew=2.0, ls="none",
-                zorder=5, gid="oceanreach-start")
-        ax.plot(*route.goal, marker="*", ms=15, mfc=color, mec="black", mew=0.8, ls="none",
-                zorder=5, gid="oceanreach-goal")
-    if heading_every:
-        k = max(1, int(heading_every))
-        idx = np.arange(0, len(xy), k)
-        h = np.asarray(route.heading, dtype=float)[idx]
-        ax.quiver(xy[idx, 0], xy[idx, 1], np.cos(h), np.sin(h), color=color, zorder=4.5,
-                  angles="xy", pivot="tail", width=0.003, scale=30, headwidth=4,
-                  gid="oceanreach-heading")
-    return ax
-
-
-# ---------------------------------------------------------------------------- composite
-
-
-# ---------------------------------------------------------------------------- obstacles
-def plot_obstacles(obstacles, t, ax=None, color="0.25", alpha=0.45, labels=True):
-    """Draw obstacles where they are at time ``t``: shaded regions with a dark outline.
-
-    Parameters
-    ----------
-    obstacles : sequence of oceanreach.obstacles.Obstacle
-    t : float
-        Time at which the obstacles are drawn.
-    ax : matplotlib.axes.Axes, optional
-    color : color, optional
-        Fill colour (drawn at ``alpha``); outlines are black.
-    labels : bool, optional
-        Write each obstacle's name at its centre.
-
-    Returns
-    -------
-    matplotlib.axes.Axes
-    """
-    ax = _axes(ax)
-    for ob in obstacles:
-        xy = ob.outline(float(t))
-        ax.fill(xy[:, 0], xy[:, 1], color=color, alpha=alpha, zorder=3.5, gid="oceanreach-obstacle")
-        ax.plot(xy[:, 0], xy[:, 1], color="black", lw=0.9, zorder=3.6)
-        if labels:
-            c = ob.position(float(t))
-            ax.text(c[0], c[1], ob.name, ha="center", va="center", fontsize=7, zorder=3.7,
-                    path_effects=_halo(2.0))
+    plot_land(grid, ax=ax, geo=geo)
+    frame(ax, grid)
     return ax

@@ -13,9 +13,9 @@ import pytest
 import xarray as xr
 
 from oceanreach.errors import InvalidInput
+from oceanreach.flows.gridded import GriddedFlow
 from oceanreach.geo import testing
 from oceanreach.geo.currents import MAX_SPEED, open_currents, regrid
-from oceanreach.flows.gridded import GriddedFlow
 
 P_U = np.array(testing.PROFILE_U)
 P_V = np.array(testing.PROFILE_V)
