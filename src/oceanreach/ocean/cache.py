@@ -104,7 +104,7 @@ def _load(path: Path, key: str) -> xr.Dataset | None:
 
 
 def cached_run(model_factory: Callable, params: Mapping, t_end: float, save_every: float | None,
-               cache_dir: str | os.PathLike | None = None) -> xr.Dataset:
+               cache_dir: str | os.PathLike | None = None, progress=None) -> xr.Dataset:
     """``model_factory(**params).run(t_end, save_every)``, computed once and then read from disk.
 
     Parameters
@@ -120,6 +120,8 @@ def cached_run(model_factory: Callable, params: Mapping, t_end: float, save_ever
         As in :meth:`OceanModel.run`.
     cache_dir : path, optional
         Folder of the cache files; default :func:`default_cache_dir`.
+    progress : callable(k, n), optional
+        Passed to the model's ``run`` when the run is computed (not when read back).
 
     Returns
     -------
@@ -138,7 +140,8 @@ def cached_run(model_factory: Callable, params: Mapping, t_end: float, save_ever
     ds = _load(path, key)
     if ds is not None:
         return ds
-    ds = model_factory(**params).run(t_end, save_every)
+    model = model_factory(**params)
+    ds = model.run(t_end, save_every) if progress is None else model.run(t_end, save_every, progress=progress)
     ds.attrs.update(cache_key=key, cache_params=json.dumps(
         {"config": _config_name(model_factory), "params": _canonical(dict(params), ""),
          "t_end": _canonical(t_end, ".t_end"), "save_every": _canonical(save_every, ".save_every")},

@@ -133,8 +133,9 @@ class OceanModel:
                    nondimensional="true")
         return out
 
-    def run(self, t_end: float, save_every: float | None = None) -> xr.Dataset:
-        """Advance the model to ``t_end`` and return the saved snapshots.
+    def run(self, t_end: float, save_every: float | None = None, *, progress=None) -> xr.Dataset:
+        """Advance the model to ``t_end`` and return the saved snapshots; ``progress(k, n)``,
+        if given, is called about a hundred times over the ``n`` steps.
 
         Parameters
         ----------
@@ -158,10 +159,13 @@ class OceanModel:
         n_steps = max(0, math.ceil((t_end - self.state.t) / self.dt - 1e-9))
         every = n_steps if save_every is None else max(1, round(save_every / self.dt))
         snapshots = [self.state]
+        tick = max(1, n_steps // 100)
         for k in range(1, n_steps + 1):
             self.state = self.stepper.advance(self.state)
             if k % max(every, 1) == 0 or k == n_steps:
                 snapshots.append(self.state)
+            if progress is not None and (k % tick == 0 or k == n_steps):
+                progress(k, n_steps)
         return self._dataset(snapshots)
 
     def _dataset(self, snapshots: list[State]) -> xr.Dataset:

@@ -383,8 +383,10 @@ class PhilippinesModel(OceanModel):
                 out[f"setup_{key}"] = value if isinstance(value, str) else float(value)
         return out
 
-    def run(self, t_end: float | None = None, save_every: float | None = None) -> xr.Dataset:
-        """Spin up from rest (``setup.spinup``, unsaved), then save ``t_end`` seconds of snapshots.
+    def run(self, t_end: float | None = None, save_every: float | None = None, *,
+            progress=None) -> xr.Dataset:
+        """Spin up from rest (``setup.spinup``, unsaved), then save ``t_end`` seconds of snapshots
+        (``progress(k, n)`` over the ``n`` steps of both, if given).
 
         Parameters
         ----------
@@ -411,15 +413,23 @@ class PhilippinesModel(OceanModel):
             raise InvalidInput(f"philippines run save_every = {save_every!r} s, t_end = {t_end!r} s: "
                                f"need t_end >= 0 and save_every a multiple of the time step {dt:g} s")
         n_spin = round(s.spinup / dt)
-        while self.state.step < n_spin:
-            self.state = self.stepper.advance(self.state)
         n_save = math.ceil(t_end / save_every - 1e-9)
+        total = n_spin + n_save * every
+        tick = max(1, total // 100)
+
+        def advance():
+            self.state = self.stepper.advance(self.state)
+            if progress is not None and (self.state.step % tick == 0 or self.state.step == total):
+                progress(min(self.state.step, total), total)
+
+        while self.state.step < n_spin:
+            advance()
         U, L = s.velocity_scale, s.length_scale
         u, v, div, steps = [], [], [], []
         for k in range(n_save + 1):
             if k:
                 for _ in range(every):
-                    self.state = self.stepper.advance(self.state)
+                    advance()
             c = centred(self.grid, self.state)
             u.append((U * c["u"]).astype(np.float32))
             v.append((U * c["v"]).astype(np.float32))
@@ -490,7 +500,7 @@ def philippines(resolution: float = 10e3, spinup: float = 20 * DAY, *, land: np.
     return PhilippinesModel(setup, region, land)
 
 
-def philippines_currents(cache_dir=None, **params) -> xr.Dataset:
+def philippines_currents(cache_dir=None, progress=None, **params) -> xr.Dataset:
     """The run of :func:`philippines` (``**params``), computed once and cached on disk
     (:func:`~oceanreach.ocean.cached_run`): ``duration`` seconds of snapshots every
     ``save_every`` seconds after the spin-up, in SI units. The key holds every setup field (the
@@ -501,4 +511,4 @@ def philippines_currents(cache_dir=None, **params) -> xr.Dataset:
     if land is not None:
         full["land"] = np.asarray(land, dtype=bool)
     return cached_run(philippines, full, t_end=setup.duration, save_every=setup.save_every,
-                      cache_dir=cache_dir)
+                      cache_dir=cache_dir, progress=progress)

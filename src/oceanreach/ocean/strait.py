@@ -183,9 +183,10 @@ class StraitModel(OceanModel):
                                          "Re_Fearn = U_max (h/2) / nu = 0.75 strait_re")
         return out
 
-    def run(self, t_end: float | None = None, save_every: float | None = None) -> xr.Dataset:
+    def run(self, t_end: float | None = None, save_every: float | None = None, *,
+            progress=None) -> xr.Dataset:
         """:meth:`OceanModel.run` to ``t_end`` (default ``setup.t_end``)."""
-        return super().run(self.setup.t_end if t_end is None else t_end, save_every)
+        return super().run(self.setup.t_end if t_end is None else t_end, save_every, progress=progress)
 
 
 def strait(**overrides) -> StraitModel:

@@ -60,7 +60,9 @@ class Geo:
 
 def build(spec: S.Spec, *, base: Path | None = None, progress=None) -> Problem:
     """The grid, flow and obstacles of ``spec``; ``base`` is the folder relative file paths
-    in the scenario start from. Geographic scenarios are projected to metres here, once."""
+    in the scenario start from; ``progress`` a reporter (``say(message)``, ``count(label)``,
+    see :class:`oceanreach.scenarios.run.Quiet`). Geographic scenarios are projected to metres
+    here, once."""
     geo, given = None, spec
     if spec.domain is not None and spec.domain.geographic:
         geo, grid = _geo(spec, progress)
@@ -92,7 +94,7 @@ def _geo(spec: S.Spec, progress):
     coast = None
     if d.land in ("coastline", "flow"):
         if progress is not None:
-            progress(f"coastline (GSHHG, resolution {d.coastline}) for {d.lon[0]:g}–{d.lon[1]:g}°E, "
+            progress.say(f"coastline (GSHHG, resolution {d.coastline}) for {d.lon[0]:g}–{d.lon[1]:g}°E, "
                      f"{d.lat[0]:g}–{d.lat[1]:g}°N")
         try:
             coast = Coastline.load(region, d.coastline)
@@ -174,7 +176,7 @@ def _currents(spec, f: S.CurrentsFlow, geo: Geo, grid: Grid, base: Path, progres
     t_last = spec.planning.t_max
     window = (geo.start_date, geo.date(t_last)) if t_last is not None else None
     if progress is not None:
-        progress(f"currents from {path.name}, mean over {f.depth[0]:g}–{f.depth[1]:g} m")
+        progress.say(f"currents from {path.name}, mean over {f.depth[0]:g}–{f.depth[1]:g} m")
     try:
         ds = open_currents(path, u=f.u, v=f.v, region=(west, east, south, north),
                            time=window, depth=f.depth, bottom=bottom)
@@ -223,10 +225,11 @@ def _geo_ocean(spec, f: S.OceanModelFlow, geo: Geo, grid: Grid, progress):
         params["duration"] = f.t_end
     if f.save_every is not None:
         params["save_every"] = f.save_every
+    tick = None
     if progress is not None:
-        progress("synthetic Philippine ocean model (cached after the first run; about a minute)")
+        tick = progress.count("synthetic Philippine ocean model (cached after the first run; about a minute)")
     try:
-        ds = philippines_currents(**params)
+        ds = philippines_currents(progress=tick, **params)
     except InvalidInput as exc:
         raise ScenarioError(f"flow.parameters: {exc}") from None
     u = np.asarray(ds["u"], dtype=float)
@@ -273,11 +276,13 @@ def _flow(spec: S.Spec, base: Path, progress):
 
         factory = ocean_config(f.config)
         _check_parameters(factory, f.config, f.parameters)
+        tick = None
         if progress is not None:
-            progress(f"ocean model {f.config} {dict(f.parameters)} to t = {f.t_end:g} "
-                     "(cached after the first run)")
+            tick = progress.count(f"ocean model {f.config} {dict(f.parameters)} to t = {f.t_end:g} "
+                                  "(cached after the first run)")
         try:
-            ds = cached_run(factory, dict(f.parameters), t_end=f.t_end, save_every=f.save_every)
+            ds = cached_run(factory, dict(f.parameters), t_end=f.t_end, save_every=f.save_every,
+                            progress=tick)
         except InvalidInput as exc:
             raise ScenarioError(f"flow.parameters: {exc}") from None
         return to_flow(ds), ds

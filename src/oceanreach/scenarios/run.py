@@ -140,7 +140,7 @@ def run(spec: S.Spec, out, *, doc: dict | None = None, base: Path | None = None,
     out = Path(out)
     report = report or Quiet()
     prepare_out(out, force)
-    problem = build(spec, base=base, progress=report.say)
+    problem = build(spec, base=base, progress=report)
     plans = _plan(problem, report)
     with _staging(out) as stage:
         summary = _write(problem, plans, stage, doc, report)
