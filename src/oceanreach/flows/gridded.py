@@ -11,6 +11,7 @@ from collections import OrderedDict
 
 import numpy as np
 import xarray as xr
+from numba import njit
 
 from oceanreach.errors import FlowError, InvalidInput
 from oceanreach.flows.base import Flow
@@ -35,6 +36,21 @@ def _sorter(name: str, values: np.ndarray):
             "its values must be distinct"
         )
     return order
+
+
+@njit(cache=True)
+def _bilinear_kernel(rec, iy, fy, ix, fx, out):  # pragma: no cover - compiled
+    """``out[q] = `` the bilinear combination of ``rec[q]`` at cells ``(iy, ix)`` and fractions
+    ``(fy, fx)``; all index and fraction arrays (ny, nx), possibly broadcast (zero strides)."""
+    ny, nx = iy.shape
+    for a in range(ny):
+        for b in range(nx):
+            j, i, wy, wx = iy[a, b], ix[a, b], fy[a, b], fx[a, b]
+            w00, w01 = (1.0 - wy) * (1.0 - wx), (1.0 - wy) * wx
+            w10, w11 = wy * (1.0 - wx), wy * wx
+            for q in range(rec.shape[0]):
+                out[q, a, b] = (w00 * rec[q, j, i] + w01 * rec[q, j, i + 1]
+                                + w10 * rec[q, j + 1, i] + w11 * rec[q, j + 1, i + 1])
 
 
 def _locate(c: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -179,14 +195,13 @@ class GriddedFlow(Flow):
 
     @staticmethod
     def _bilinear(rec, iy, fy, ix, fx):
-        nx = rec.shape[2]
-        flat, k = rec.reshape(rec.shape[0], -1), iy * nx + ix
-
-        def corner(offset):
-            return np.take(flat, k + offset, axis=1)
-
-        gx, gy = 1.0 - fx, 1.0 - fy
-        r = gy * (gx * corner(0) + fx * corner(1)) + fy * (gx * corner(nx) + fx * corner(nx + 1))
+        shape = np.broadcast_shapes(iy.shape, ix.shape)
+        plane = (1, shape[0]) if len(shape) == 1 else ((1, 1) if not shape else
+                                                      (int(np.prod(shape[:-1])), shape[-1]))
+        args = [np.broadcast_to(a, shape).reshape(plane) for a in (iy, fy, ix, fx)]
+        r = np.empty((rec.shape[0], *plane))
+        _bilinear_kernel(rec, *args, r)
+        r = r.reshape((rec.shape[0], *shape))
         if rec.shape[0] == 2:
             return r[0], r[1]
         out = np.full(r[:2].shape, np.nan)
