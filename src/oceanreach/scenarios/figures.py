@@ -140,7 +140,6 @@ def redraw(folder) -> list[Path]:
     ``scenario.yaml``: analytic flows at once, ocean-model runs from the cache)."""
     import xarray as xr
 
-    from oceanreach.files import atomic_path  # noqa: F401  (figures are written atomically)
     from oceanreach.levelset.result import ReachResult
     from oceanreach.scenarios.build import build
 
