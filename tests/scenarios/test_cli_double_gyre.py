@@ -159,3 +159,13 @@ def test_plan_from_the_shell(capsys):
     assert main(["plan", "--flow", "uniform", "--domain", "0,1,0,1", "--start", "2,0.5",
                  "--goal", "0.8,0.5", "--speed", "0.2"]) == 2
     assert "vehicles[0].start = [2, 0.5]: outside the domain" in capsys.readouterr().err
+
+
+def test_animation_gif_always_and_mp4_with_ffmpeg(tmp_path):
+    pytest.importorskip("imageio_ffmpeg")  # in the test extra: an ffmpeg binary in a wheel
+    out = tmp_path / "anim"
+    assert main(["run", "double-gyre-kinematic", "--out", str(out), "--quiet", *SMALL,
+                 "--set", "outputs.animation=true", "--set", "frames=4", "--set", "figure=false"]) == 0
+    assert (out / "routes.gif").read_bytes()[:6] == b"GIF89a"
+    assert (out / "routes.mp4").read_bytes()[4:8] == b"ftyp"  # an ISO media file
+    assert not (out / "plan.png").exists()
