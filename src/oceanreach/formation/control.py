@@ -147,8 +147,9 @@ def _subgrid(grid: Grid, centre, radius: float) -> Grid:
 class _Front:
     """A follower's short-term front from ``y`` at ``t0`` to ``t1`` and its optimal segments."""
 
-    def __init__(self, flow, grid, y, t0, t1, speed, settings, obstacles, spacing):
+    def __init__(self, flow, grid, y, t0, t1, speed, settings, obstacles, spacing, keep_out=None):
         self.t0, self.t1 = t0, t1
+        self.keep_out = keep_out
         h = max(grid.dx, grid.dy)
         margin = settings.obstacle_margin * h
         vmax = flow.max_speed(t0, t1)
@@ -198,7 +199,7 @@ class _Front:
             t, xy, heading = self.disc.track(z)
             return Route(t=t, xy=xy, heading=heading, speed=self.disc.speed, start=tuple(xy[0]),
                          goal=tuple(map(float, z)), t0=self.t0, arrival_time=self.t1, name=name)
-        return backtrack(self.result, tuple(map(float, z)), self.t1, name=name)
+        return backtrack(self.result, tuple(map(float, z)), self.t1, name=name, keep_out=self.keep_out)
 
 
 def _times(t0: float, t_arrival: float, N, times) -> np.ndarray:
@@ -222,7 +223,7 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
                    N: int | None = 3, times=None, score=None, d_min: float = 0.0,
                    d_max: float = np.inf, fallback: str = "relax", settings=None, obstacles=(),
                    spacing: float | None = None, samples_per_interval: int = 40,
-                   reference: str = "leader", progress=None) -> FormationResult:
+                   reference: str = "leader", progress=None, keep_out=None) -> FormationResult:
     """Algorithm 1: the leader's time-optimal route, and followers that keep the pattern.
 
     Parameters
@@ -250,6 +251,8 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
         also bound each vehicle's distance from the centre). Vectorised, not compiled: slower.
     progress : callable(k, n), optional
         Called after each of the ``n`` optimisations (``k`` = 1 … n).
+    keep_out : callable(p) -> p, optional
+        Moves backtracked points off land the grid does not resolve (every route and segment).
     """
     wall0 = _time.perf_counter()
     settings = Settings() if settings is None else (Settings.preset(settings) if isinstance(settings, str)
@@ -289,13 +292,15 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
         speeds = np.concatenate([speeds[:1], speeds])
         centroid = tuple(np.mean(np.array(followers), axis=0))
         leader = plan(flow, grid, start=centroid, goal=leader_goal, speed=float(speeds[0]), t0=t0,
-                      settings=settings, obstacles=obstacles, name="centre", simulate=False)
+                      settings=settings, obstacles=obstacles, name="centre", simulate=False,
+                      keep_out=keep_out)
 
         def finder(score, C, fronts, lo, hi, keep=None, tie=0.0, tol=2.0 * spacing):
             return search_centre(score, C, fronts, lo, hi, tol=tol, keep=keep, tie=tie)
     else:
         leader = plan(flow, grid, start=leader_start, goal=leader_goal, speed=float(speeds[0]),
-                      t0=t0, settings=settings, obstacles=obstacles, name="leader", simulate=False)
+                      t0=t0, settings=settings, obstacles=obstacles, name="leader", simulate=False,
+                      keep_out=keep_out)
     T = _times(float(t0), leader.arrival_time, N, times)
     where = [np.asarray(p, dtype=float) for p in followers]
     segments = [[] for _ in followers]
@@ -306,7 +311,7 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
             progress(k_opt, len(T))
         w0 = _time.perf_counter()
         fronts = [_Front(flow, grid, tuple(where[k]), t_prev, float(t_next), float(speeds[k + 1]),
-                         settings, obstacles, spacing) for k in range(len(followers))]
+                         settings, obstacles, spacing, keep_out) for k in range(len(followers))]
         fronts_wall = _time.perf_counter() - w0
         L = leader.position_at(float(t_next))
         lo, hi, relaxed = d_min, d_max, False

@@ -298,6 +298,33 @@ class Coastline:
         x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
         return shapely.contains_xy(self._in(proj).land, x, y)[()]
 
+    def keep_off(self, proj: LocalProjection | None = None, margin: float = 50.0):
+        """A function ``p -> p`` (metres, shape (2,)) that moves a point inside land to the
+        nearest point of the coast, then ``margin`` metres further into the sea; points in the
+        sea are returned as they are. The backtracking of routes takes it (``keep_out``), so a
+        route stays off the polygons, not only off the grid's land cells."""
+        P = self._in(proj)
+
+        def keep_out(p):
+            if not shapely.contains_xy(P.land, p[0], p[1]):
+                return p
+            point = shapely.Point(p[0], p[1])
+            k = P.tree.query(point, predicate="within")
+            part = P.parts[k[0]] if len(k) else P.land
+            q = np.array(shapely.get_coordinates(shapely.shortest_line(point, part.exterior
+                                                                       if hasattr(part, "exterior")
+                                                                       else part.boundary))[-1])
+            d = q - np.asarray(p, dtype=float)
+            n = float(np.hypot(*d))
+            step = d / n if n > 0 else np.zeros(2)
+            for extra in (margin, 4 * margin, 16 * margin):
+                out = q + extra * step
+                if not shapely.contains_xy(P.land, out[0], out[1]):
+                    return out
+            return p
+
+        return keep_out
+
     def land_length(self, route: Route, proj: LocalProjection | None = None) -> float:
         """Length in metres of a route's polyline that lies on land (0.0 for a route that stays
         in the water). A route planned on a grid mask may cut a headland thinner than a cell; this

@@ -256,8 +256,10 @@ def _ridge_branch(result: ReachResult, field, goal, s: float) -> tuple[np.ndarra
 
 
 def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "vehicle",
-              step: float | None = None) -> Route:
-    """The time-optimal route from ``result.start`` to ``goal`` (Eq. 8)."""
+              step: float | None = None, keep_out=None) -> Route:
+    """The time-optimal route from ``result.start`` to ``goal`` (Eq. 8); ``keep_out(p) -> p``,
+    if given, moves each backtracked point off land that the grid's cells do not resolve (the
+    coastline's polygons, :meth:`oceanreach.geo.Coastline.keep_off`)."""
     grid, flow, F, disc = result.grid, result.flow, result.speed, result.disc
     # on the kept level sets when the solve kept them (among moving obstacles, or asked)
     levels = result.history is not None
@@ -326,6 +328,8 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
         if result.obstacles:
             p = _out_of_obstacles(result.obstacles, p, t, 0.5 * cell)
         p = _into_water(grid, p)
+        if keep_out is not None:
+            p = np.asarray(keep_out(p), dtype=float)
         n_prev = normal(p, t, n_prev)
         ts.append(t)
         ps.append(p.copy())

@@ -33,6 +33,7 @@ def plan(
     obstacles: Sequence = (),
     name: str = "vehicle",
     simulate: bool = True,
+    keep_out=None,
 ) -> Route:
     """The time-optimal route from ``start`` (released at ``t0``) to ``goal``.
 
@@ -63,7 +64,8 @@ def plan(
     """
     goal = grid.check_point("goal", goal)
     return plan_many(flow, grid, start=start, goals=[goal], speed=speed, t0=t0, t_max=t_max,
-                     settings=settings, obstacles=obstacles, names=[name], simulate=simulate)[0]
+                     settings=settings, obstacles=obstacles, names=[name], simulate=simulate,
+                     keep_out=keep_out)[0]
 
 
 def plan_many(
@@ -81,6 +83,7 @@ def plan_many(
     simulate: bool = True,
     unreachable: str = "raise",
     progress=None,
+    keep_out=None,
 ) -> list[Route]:
     """Routes from one start and release time to several goals, sharing one forward solve.
 
@@ -88,7 +91,8 @@ def plan_many(
     ``route.clearances`` the smallest clearance from each. ``unreachable="skip"`` puts None in
     the place of a goal the front does not reach by ``t_max`` instead of raising
     :class:`UnreachableGoal` (the other routes are still returned). ``progress(t, steps)`` is
-    called as the front advances.
+    called as the front advances; ``keep_out(p) -> p`` moves backtracked points off land the
+    grid does not resolve (see :func:`~oceanreach.planning.backtrack.backtrack`).
     """
     if unreachable not in ("raise", "skip"):
         raise InvalidInput(f"unreachable = {unreachable!r}: choose 'raise' or 'skip'")
@@ -110,7 +114,7 @@ def plan_many(
         if not np.isfinite(t_arr):
             routes.append(None)
             continue
-        route = backtrack(result, goal, t_arr, name=name)
+        route = backtrack(result, goal, t_arr, name=name, keep_out=keep_out)
         miss = miss_distance(route, flow) if simulate else float("nan")
         clearances = check_clearance(route, result.obstacles, grid)
         routes.append(replace(route, miss_distance=miss, clearances=clearances,

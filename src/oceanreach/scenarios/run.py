@@ -153,6 +153,9 @@ def run(spec: S.Spec, out, *, doc: dict | None = None, base: Path | None = None,
 def _plan(problem: Problem, report) -> dict:
     spec, grid, flow, obs = problem.spec, problem.grid, problem.flow, problem.obstacles
     p = spec.planning
+    keep_out = None
+    if problem.geo is not None and problem.geo.coastline is not None:
+        keep_out = problem.geo.coastline.keep_off(problem.geo.projection)
     settings = Settings.preset(p.preset)
     if p.max_step is not None:
         settings = settings.replace(max_step=p.max_step)
@@ -162,7 +165,7 @@ def _plan(problem: Problem, report) -> dict:
         v0 = vs[0]
         common = dict(start=v0.start, goals=[v.goal for v in vs], speed=v0.speed, t0=v0.release,
                       t_max=p.t_max, settings=settings, simulate=p.simulate,
-                      names=[v.name for v in vs], unreachable=p.unreachable)
+                      names=[v.name for v in vs], unreachable=p.unreachable, keep_out=keep_out)
         label = f"solve-{k + 1}"
         who = ", ".join(v.name for v in vs[:4]) + (f" and {len(vs) - 4} more" if len(vs) > 4 else "")
         try:
@@ -186,7 +189,7 @@ def _plan(problem: Problem, report) -> dict:
         aware += routes
     groups = []
     for k, f in enumerate(spec.formations):
-        groups.append(_formation(problem, f, settings, report))
+        groups.append(_formation(problem, f, settings, report, keep_out))
         _solve(solves, [groups[-1]["result"].leader], f"formation-{k + 1}", [f"{f.name}/{f.leader.name}"],
                bool(obs))
     return {"aware": aware, "blind": blind, "unreached": sorted(set(unreached)), "solves": solves,
@@ -200,7 +203,7 @@ def _solve(solves: list, routes, label: str, names, obstacles: bool) -> None:
                        "obstacles": obstacles})
 
 
-def _formation(problem: Problem, f: S.Formation, settings, report) -> dict:
+def _formation(problem: Problem, f: S.Formation, settings, report, keep_out=None) -> dict:
     from oceanreach.formation import FixedOffsets, RegularPolygon, local_formation, plan_formation
 
     score = (RegularPolygon(f.score.lambda_side, f.score.lambda_angle)
@@ -212,7 +215,7 @@ def _formation(problem: Problem, f: S.Formation, settings, report) -> dict:
         problem.flow, problem.grid, leader_start=f.leader.start, leader_goal=f.leader.goal,
         followers=starts, speed=speed, t0=f.leader.release, N=f.N, times=f.times, score=score,
         d_min=f.d_min, d_max=np.inf if f.d_max is None else f.d_max, fallback=f.fallback,
-        settings=settings, obstacles=problem.obstacles, reference=f.reference,
+        settings=settings, obstacles=problem.obstacles, reference=f.reference, keep_out=keep_out,
         progress=report.count(f"formation {f.name}: {1 + len(f.followers)} vehicles, pattern optimisations"))
     names = [f.leader.name] + [m.name for m in f.followers]
     routes = [replace(r, name=f"{f.name}/{n}") for r, n in zip(group.routes, names, strict=True)]

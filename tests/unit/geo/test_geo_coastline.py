@@ -175,3 +175,18 @@ def test_open_ocean_has_no_land():
     coast = Coastline.load(ocean, "h")
     assert coast.land.is_empty and not coast.land_mask(ocean.grid()).any()
     assert coast.land_length(_straight_route(ocean, (-141.5, 0.5), (-140.5, 1.5))) == 0.0
+
+
+def test_keep_off_moves_a_point_on_land_just_into_the_sea(cebu):
+    proj = CEBU.projection
+    keep_off = cebu.keep_off(proj, margin=50.0)
+    land = cebu.projected(proj)
+    inland = np.array(proj.forward(123.9, 10.35))  # Cebu, a few km inland
+    assert cebu.on_land(*inland, proj)
+    out = keep_off(inland)
+    assert not cebu.on_land(*out, proj)
+    coast = shapely.distance(shapely.Point(*inland), land.boundary)
+    # to the nearest coast, then 50 m on: no farther than that from where it was
+    assert np.hypot(*(out - inland)) == pytest.approx(coast + 50.0, abs=1.0)
+    sea = np.array(proj.forward(124.3, 9.6))  # the Bohol Sea
+    assert np.array_equal(keep_off(sea), sea)
