@@ -21,7 +21,7 @@ EPILOG = """examples:
   oceanreach plan --flow currents.nc --domain 0,2,0,1 --cells 200,100 --start 0.3,0.3 \\
       --goal 1.7,0.7 --speed 0.2 --out runs/one
   oceanreach plot runs/demo                          # redraw the figures of a run
-  oceanreach check my.yaml                           # validate a scenario file only
+  oceanreach check my.yaml                           # validate a scenario, build grid and flow, plan nothing
 
 exit codes: 0 done, 2 bad input, 1 failure
 """
