@@ -159,17 +159,10 @@ def _currents(spec, f: S.CurrentsFlow, geo: Geo, grid: Grid, base: Path, progres
     from oceanreach.flows.gridded import GriddedFlow
     from oceanreach.geo.currents import open_currents, regrid
 
-    path = Path(f.path).expanduser()
-    path = path if path.is_absolute() else base / path
-    if not path.exists():
-        raise ScenarioError(f"flow.path = {f.path!r}: no such file ({path})")
+    path = _existing(base, f.path, "flow.path")
     bottom = None
     if f.bottom is not None:
-        bpath = Path(f.bottom).expanduser()
-        bpath = bpath if bpath.is_absolute() else base / bpath
-        if not bpath.exists():
-            raise ScenarioError(f"flow.bottom = {f.bottom!r}: no such file ({bpath})")
-        with xr.open_dataset(bpath) as bds:
+        with xr.open_dataset(_existing(base, f.bottom, "flow.bottom")) as bds:
             name = "deptho" if "deptho" in bds else next(iter(bds.data_vars))
             bottom = bds[name].load()
     west, south, east, north = geo.region.domain_bounds
@@ -203,23 +196,18 @@ def _geo_ocean(spec, f: S.OceanModelFlow, geo: Geo, grid: Grid, progress):
     """The synthetic Philippine ocean (:mod:`oceanreach.ocean.philippines`) run on the
     scenario's own box, so its projection is the planning grid's; land (NaN) is filled with the
     nearest sea value, so the finer planning grid's coast decides what is land."""
-    from dataclasses import fields
 
     from scipy import ndimage
 
     from oceanreach.flows.gridded import GriddedFlow
-    from oceanreach.ocean.philippines import PhilippinesSetup, philippines_currents
+    from oceanreach.ocean.philippines import philippines, philippines_currents
 
-    names = [x.name for x in fields(PhilippinesSetup)]
     params = dict(f.parameters)
-    valid = ", ".join(n for n in names if n not in ("lon", "lat"))
     for key in params:
         if key in ("lon", "lat"):
             raise ScenarioError(f"flow.parameters.{key}: the model runs on the domain's box; "
                                 f"set domain.{key}")
-        if key not in names:
-            raise ScenarioError(f"flow.parameters.{key}: not a parameter of the ocean-model config "
-                                f"'philippines'; valid: {valid}")
+    _check_parameters(philippines, "philippines", params, exclude=("lon", "lat"))
     params.update(lon=tuple(spec.domain.lon), lat=tuple(spec.domain.lat))
     if f.t_end is not None:
         params["duration"] = f.t_end
@@ -291,10 +279,7 @@ def _flow(spec: S.Spec, base: Path, progress):
 
         from oceanreach.flows.gridded import GriddedFlow
 
-        path = Path(f.path).expanduser()
-        path = path if path.is_absolute() else base / path
-        if not path.exists():
-            raise ScenarioError(f"flow.path = {f.path!r}: no such file ({path})")
+        path = _existing(base, f.path, "flow.path")
         try:
             ds = xr.open_zarr(path) if path.is_dir() else xr.open_dataset(path)
             ds = ds.load()
@@ -308,21 +293,42 @@ def _flow(spec: S.Spec, base: Path, progress):
     raise AssertionError(f.kind)
 
 
-def _check_parameters(factory, config: str, params: dict) -> None:
+def _existing(base: Path, value: str, key: str) -> Path:
+    """The file ``value`` names (relative paths start from ``base``); an error naming ``key``
+    when it does not exist."""
+    path = Path(value).expanduser()
+    path = path if path.is_absolute() else base / path
+    if not path.exists():
+        raise ScenarioError(f"{key} = {value!r}: no such file ({path})")
+    return path
+
+
+def _parameter_names(factory) -> list[str]:
+    """The keyword parameters an ocean-model configuration takes: its signature's, or, for a
+    configuration taking ``**overrides``, the fields of its setup dataclass."""
+    from dataclasses import fields
+
+    from oceanreach.ocean.philippines import PhilippinesSetup
+    from oceanreach.ocean.strait import StraitSetup
+
+    setups = {"strait": StraitSetup, "philippines": PhilippinesSetup}
     sig = inspect.signature(factory)
-    names = [p for p, v in sig.parameters.items() if v.kind is not inspect.Parameter.VAR_KEYWORD]
     if any(v.kind is inspect.Parameter.VAR_KEYWORD for v in sig.parameters.values()):
-        from dataclasses import fields
+        return [x.name for x in fields(setups[factory.__name__])]
+    return [p for p in sig.parameters if p != "numerics"]
 
-        from oceanreach.ocean.strait import StraitSetup
 
-        names = [x.name for x in fields(StraitSetup)]
-    names = [n for n in names if n != "numerics"]
+def _check_parameters(factory, config: str, params: dict, *, exclude=()) -> None:
+    """Unknown keys (and, for the configurations of plain numbers, non-numbers) are errors;
+    a setup dataclass checks its own values."""
+    sig = inspect.signature(factory)
+    names = [n for n in _parameter_names(factory) if n not in exclude]
+    numbers = not any(v.kind is inspect.Parameter.VAR_KEYWORD for v in sig.parameters.values())
     for key, value in params.items():
         if key not in names:
             raise ScenarioError(f"flow.parameters.{key}: not a parameter of the ocean-model config "
                                 f"{config!r}; valid: {', '.join(names)}")
-        if isinstance(value, bool) or not isinstance(value, int | float):
+        if numbers and (isinstance(value, bool) or not isinstance(value, int | float)):
             raise ScenarioError(f"flow.parameters.{key} = {value!r}: need a number")
     required = [p for p, v in sig.parameters.items()
                 if v.default is inspect.Parameter.empty and v.kind is not inspect.Parameter.VAR_KEYWORD]
