@@ -6,7 +6,8 @@ Laplacian and ``G``, ``D`` the projection operators (Section 5.1; Ueckermann et 
     (I - dt/Re L) q* = q^n + dt (3/2 E^n - 1/2 E^{n-1} - G p^n) + dt/Re b      (each component)
     D G phi = D q* / dt,   q^{n+1} = q* - dt G phi,   p^{n+1} = p^n + phi.
 
-The Helmholtz matrices and the Poisson matrix are factorised once (``splu``) by
+The Helmholtz matrices and the Poisson matrix are factorised once (``splu``, see
+:func:`~oceanreach.ocean.projection.factorise`) by
 :meth:`Stepper.build`; :meth:`Stepper.advance` is a pure function of the state.
 
 A time-varying boundary inflow ``g(t) m(s)`` (``Boundaries.modulation``) changes only known face
@@ -21,14 +22,13 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
 from oceanreach.grid import Grid
 from oceanreach.ocean.advection import advection
 from oceanreach.ocean.boundaries import SIDES, Boundaries, Boundary
 from oceanreach.ocean.diffusion import laplacian
 from oceanreach.ocean.parameters import Physics
-from oceanreach.ocean.projection import Projection
+from oceanreach.ocean.projection import Projection, factorise
 from oceanreach.ocean.staggering import OUTFLOW, UNKNOWN, Frame, frames
 
 __all__ = ["Modulation", "State", "Stepper", "coriolis"]
@@ -133,7 +133,7 @@ class Stepper:
         for frame in (fu, fv):
             L, b = laplacian(frame)
             A = sp.identity(frame.n_unknown, format="csc") - nu * L.tocsc()
-            helmholtz.append(spla.splu(A.tocsc()))
+            helmholtz.append(factorise(A))
             terms.append(nu * b)
         projection = Projection.build(grid, fu, fv)
         f_faces = (physics.coriolis(grid.yc)[:, None], physics.coriolis(grid.yf)[:, None])

@@ -7,7 +7,7 @@ from oceanreach.ocean import cavity
 
 
 def test_matrices_are_factorised_once(monkeypatch):
-    calls = {"splu": 0, "factorized": 0}
+    calls = {"splu": 0}
 
     def counting(name, fn):
         def wrapper(*args, **kwargs):
@@ -16,11 +16,10 @@ def test_matrices_are_factorised_once(monkeypatch):
         return wrapper
 
     monkeypatch.setattr(spla, "splu", counting("splu", spla.splu))
-    monkeypatch.setattr(spla, "factorized", counting("factorized", spla.factorized))
     model = cavity(100.0, 12)
     model.run(20 * model.dt)
     assert model.state.step == 20
-    assert calls == {"splu": 2, "factorized": 1}  # Helmholtz for u and v, Poisson for p
+    assert calls == {"splu": 3}  # Helmholtz for u and v, Poisson for p
 
 
 def test_advance_is_pure():
