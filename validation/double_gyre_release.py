@@ -32,10 +32,10 @@ T_STILL = float(np.hypot(GOAL[0] - START[0], GOAL[1] - START[1]) / SPEED)  # 0.0
 T_PAPER = 0.044
 
 
-def double_gyre_released(n: int, spinup: float, dt: float):
+def double_gyre_released(n: int, spinup: float, dt: float, wind_amplitude: float = 1e3):
     """The paper's double gyre (``configs.double_gyre``) spun up from rest to ``spinup``; the
     cached run continues from there, so its first snapshot is the state at release."""
-    model = double_gyre(n, numerics=Numerics(dt=dt))
+    model = double_gyre(n, numerics=Numerics(dt=dt), wind_amplitude=wind_amplitude)
     model.run(spinup, save_every=None)
     return model
 
@@ -54,12 +54,14 @@ def main() -> None:
     ap.add_argument("--window", type=float, default=0.15, help="length of the stored mission window")
     ap.add_argument("--save-every", type=float, default=1e-3, help="snapshot interval")
     ap.add_argument("--settings", default="default", help="planner preset")
+    ap.add_argument("--wind-amplitude", type=float, default=1e3,
+                    help="a of Eq. 23 (paper: 1e3; -1e3 reverses the wind and both gyres)")
     args = ap.parse_args()
 
     grid = orc.Grid(x=(0, 1), y=(0, 1), shape=(args.plan, args.plan))
     still = orc.plan(orc.flows.Uniform(u=0.0, v=0.0), grid, start=START, goal=GOAL, speed=SPEED,
                      settings=args.settings).duration
-    print(f"double gyre {args.n}x{args.n}, dt = {args.dt:g}; planning grid {args.plan}x{args.plan}, "
+    print(f"double gyre {args.n}x{args.n}, dt = {args.dt:g}, a = {args.wind_amplitude:g}; planning grid {args.plan}x{args.plan}, "
           f"preset {args.settings}; snapshots every {args.save_every:g}")
     print(f"still water: exact {T_STILL:.5f}, planner {still:.5f}; paper T* = {T_PAPER}\n")
     head = (f"{'t_s':>7}{'|V| release':>13}{'|V| mission':>13}{'T*':>10}{'T*-0.0424':>11}"
@@ -68,7 +70,10 @@ def main() -> None:
     print("-" * len(head))
     for t_s in (float(s) for s in args.spinups.split(",")):
         wall = time.perf_counter()
-        ds = cached_run(double_gyre_released, {"n": args.n, "spinup": t_s, "dt": args.dt},
+        key = {"n": args.n, "spinup": t_s, "dt": args.dt}
+        if args.wind_amplitude != 1e3:  # the paper's runs keep their cache keys
+            key["wind_amplitude"] = args.wind_amplitude
+        ds = cached_run(double_gyre_released, key,
                         t_end=t_s + args.window, save_every=args.save_every)
         model_s = time.perf_counter() - wall
         release = speed_max(ds, t_s, t_s)

@@ -21,6 +21,16 @@ import numpy as np
 __all__ = ["Flow"]
 
 
+def _components(components) -> tuple[int, ...]:
+    """Indices (0 for u, 1 for v) of a tuple of component names."""
+    from oceanreach.errors import InvalidInput
+
+    try:
+        return tuple({"u": 0, "v": 1}[c] for c in components)
+    except (KeyError, TypeError):
+        raise InvalidInput(f"components = {components!r}: need a tuple of 'u' and 'v'") from None
+
+
 class Flow(ABC):
     """Abstract current field ``V(x, y, t) -> (u, v)``."""
 
@@ -35,6 +45,19 @@ class Flow(ABC):
 
         Returns two float arrays of the broadcast shape of ``x`` and ``y``.
         """
+
+    def sampler(self, x, y, components: tuple[str, ...] = ("u", "v")):
+        """The velocity at fixed points ``(x, y)`` as a function of time: ``at(t)`` returns the
+        arrays of ``components`` (``"u"``, ``"v"``), in that order.
+
+        The level-set solver samples the flow on the same faces again and again; a flow that
+        can prepare something for a fixed set of points (a gridded flow: the interpolation
+        weights) overrides this. The default calls :meth:`velocity`.
+        """
+        x = np.asarray(x, dtype=float)
+        y = np.asarray(y, dtype=float)
+        pick = _components(components)
+        return lambda t: tuple(self.velocity(x, y, t)[q] for q in pick)
 
     def max_speed(self, t0: float, t1: float) -> float | None:
         """An upper bound of ``|V|`` over the domain for ``t0 <= t <= t1``, or None if unknown."""

@@ -14,11 +14,13 @@ import xarray as xr
 from numba import njit
 
 from oceanreach.errors import FlowError, InvalidInput
-from oceanreach.flows.base import Flow
+from oceanreach.flows.base import Flow, _components
 
 __all__ = ["GriddedFlow"]
 
-_CACHE_RECORDS = 4
+#: Bytes of cleaned records (NaN → 0, sea mask) kept per flow, least recently used first out:
+#: the formation's short solves go back and forth over the same records.
+_CACHE_BYTES = 256 * 2**20
 
 
 def _sorter(name: str, values: np.ndarray):
@@ -39,24 +41,67 @@ def _sorter(name: str, values: np.ndarray):
 
 
 @njit(cache=True)
-def _bilinear_kernel(rec, iy, fy, ix, fx, out):  # pragma: no cover - compiled
-    """``out[q] = `` the bilinear combination of ``rec[q]`` at cells ``(iy, ix)`` and fractions
-    ``(fy, fx)``; all index and fraction arrays (ny, nx), possibly broadcast (zero strides)."""
+def _bilinear_kernel(rec, comps, iy, fy, ix, fx, weight, out):  # pragma: no cover - compiled
+    """``out[p] += weight * `` the bilinear value of ``rec[comps[p]]`` (u: 0, v: 1) at cells ``(iy, ix)``
+    and fractions ``(fy, fx)`` (arrays (ny, nx), possibly broadcast: zero strides). With a sea
+    mask ``rec[2]`` the weights of the sea corners are renormalised, and a point whose four
+    corners are land gets NaN."""
     ny, nx = iy.shape
+    masked = rec.shape[0] == 3
     for a in range(ny):
         for b in range(nx):
             j, i, wy, wx = iy[a, b], ix[a, b], fy[a, b], fx[a, b]
             w00, w01 = (1.0 - wy) * (1.0 - wx), (1.0 - wy) * wx
             w10, w11 = wy * (1.0 - wx), wy * wx
-            for q in range(rec.shape[0]):
-                out[q, a, b] = (w00 * rec[q, j, i] + w01 * rec[q, j, i + 1]
-                                + w10 * rec[q, j + 1, i] + w11 * rec[q, j + 1, i + 1])
+            scale = weight
+            if masked:
+                sea = (w00 * rec[2, j, i] + w01 * rec[2, j, i + 1]
+                       + w10 * rec[2, j + 1, i] + w11 * rec[2, j + 1, i + 1])
+                scale = weight / sea if sea > 0.0 else np.nan
+            for p in range(comps.size):
+                q = comps[p]
+                out[p, a, b] += scale * (w00 * rec[q, j, i] + w01 * rec[q, j, i + 1]
+                                         + w10 * rec[q, j + 1, i] + w11 * rec[q, j + 1, i + 1])
 
 
-def _locate(c: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Cell index ``i`` (``c[i] <= q <= c[i+1]``) and fraction along it, for q inside ``c``."""
-    i = np.clip(np.searchsorted(c, q, side="right") - 1, 0, c.size - 2)
-    return i, (q - c[i]) / (c[i + 1] - c[i])
+@njit(cache=True)
+def _locate_kernel(c, table, w, q, cell, frac):  # pragma: no cover - compiled
+    # the cell i with c[i] <= q <= c[i+1] from the lattice table, and the fraction along it
+    last = c.size - 2
+    for k in range(q.size):
+        b = min(max(int((q[k] - c[0]) / w), 0), table.size - 1)
+        i = table[b]
+        if i < last and q[k] >= c[i + 1]:
+            i += 1
+        cell[k] = i
+        frac[k] = (q[k] - c[i]) / (c[i + 1] - c[i])
+
+
+class _Axis:
+    """A sorted coordinate and a lookup table of its cells on a lattice of spacing
+    ``w = min(diff(c))`` (at most one node per bin), so that locating a point is a table read
+    and one comparison instead of a binary search."""
+
+    def __init__(self, c: np.ndarray) -> None:
+        self.c = c
+        self.w = float(np.diff(c).min())
+        bins = int(np.ceil((c[-1] - c[0]) / self.w)) + 1
+        self.table = None
+        if bins <= 4_000_000:
+            lattice = c[0] + self.w * np.arange(bins)
+            self.table = np.clip(np.searchsorted(c, lattice, side="right") - 1, 0, c.size - 2)
+
+    def locate(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Cell index ``i`` (``c[i] <= q <= c[i+1]``) and fraction along it, for q inside."""
+        c = self.c
+        if self.table is None:
+            i = np.clip(np.searchsorted(c, q, side="right") - 1, 0, c.size - 2)
+            return i, (q - c[i]) / (c[i + 1] - c[i])
+        flat = np.ascontiguousarray(q, dtype=float).reshape(-1)
+        i = np.empty(flat.size, dtype=np.int64)
+        f = np.empty(flat.size)
+        _locate_kernel(c, self.table, self.w, flat, i, f)
+        return i.reshape(np.shape(q)), f.reshape(np.shape(q))
 
 
 class GriddedFlow(Flow):
@@ -124,6 +169,7 @@ class GriddedFlow(Flow):
 
         self._xc, self._xi = self._space_coord(ds, x)
         self._yc, self._yi = self._space_coord(ds, y)
+        self._xa, self._ya = _Axis(self._xc), _Axis(self._yc)
         self._tc, self._ti, self.time_origin = self._time_coord(ds, time, time in da_u.dims)
         self.steady = self._tc.size <= 1
         self._records: OrderedDict[int, np.ndarray] = OrderedDict()
@@ -189,24 +235,9 @@ class GriddedFlow(Flow):
             comps = [np.where(sea, c, 0.0) for c in comps] + [sea.astype(float)]
         rec = np.stack(comps)
         self._records[k] = rec
-        if len(self._records) > _CACHE_RECORDS:
+        while len(self._records) > 2 and len(self._records) * rec.nbytes > _CACHE_BYTES:
             self._records.popitem(last=False)
         return rec
-
-    @staticmethod
-    def _bilinear(rec, iy, fy, ix, fx):
-        shape = np.broadcast_shapes(iy.shape, ix.shape)
-        plane = (1, shape[0]) if len(shape) == 1 else ((1, 1) if not shape else
-                                                      (int(np.prod(shape[:-1])), shape[-1]))
-        args = [np.broadcast_to(a, shape).reshape(plane) for a in (iy, fy, ix, fx)]
-        r = np.empty((rec.shape[0], *plane))
-        _bilinear_kernel(rec, *args, r)
-        r = r.reshape((rec.shape[0], *shape))
-        if rec.shape[0] == 2:
-            return r[0], r[1]
-        out = np.full(r[:2].shape, np.nan)
-        np.divide(r[:2], r[2], out=out, where=r[2] > 0)
-        return out[0], out[1]
 
     def _bracket(self, t: float) -> list[tuple[int, float]]:
         """Records and weights whose linear combination gives the flow at time ``t``."""
@@ -267,6 +298,14 @@ class GriddedFlow(Flow):
         FlowError
             If a point is outside :attr:`extent` or ``t`` outside :meth:`time_span`.
         """
+        return self.sampler(x, y)(t)
+
+    def sampler(self, x, y, components: tuple[str, ...] = ("u", "v")):
+        """The velocity at fixed points ``(x, y)`` as a function of time: ``at(t)`` returns the
+        arrays of ``components`` (``"u"``, ``"v"``) in that order. The points are checked
+        against :attr:`extent` and located on the grid once, so that each call only
+        interpolates (see :meth:`velocity` for the arguments and errors)."""
+        comps = np.array(_components(components), dtype=np.int64)
         x = np.asarray(x, dtype=float)
         y = np.asarray(y, dtype=float)
         try:
@@ -286,15 +325,20 @@ class GriddedFlow(Flow):
                 f"y in [{y0:g}, {y1:g}] ({int(bad.sum())} of {bad.size} points outside); "
                 "keep the domain inside the data"
             )
-        terms = self._bracket(t)
-        ix, fx = _locate(self._xc, x)
-        iy, fy = _locate(self._yc, y)
-        u, v = self._bilinear(self._record(terms[0][0]), iy, fy, ix, fx)
-        if len(terms) == 2:
-            (_, w0), (k1, w1) = terms
-            u1, v1 = self._bilinear(self._record(k1), iy, fy, ix, fx)
-            u, v = w0 * u + w1 * u1, w0 * v + w1 * v1
-        return np.asarray(u), np.asarray(v)
+        ix, fx = self._xa.locate(x)
+        iy, fy = self._ya.locate(y)
+
+        plane = (1, shape[0]) if len(shape) == 1 else ((1, 1) if not shape else
+                                                      (int(np.prod(shape[:-1])), shape[-1]))
+        args = [np.broadcast_to(a, shape).reshape(plane) for a in (iy, fy, ix, fx)]
+
+        def at(t: float) -> tuple[np.ndarray, ...]:
+            out = np.zeros((comps.size, *plane))
+            for k, w in self._bracket(t):
+                _bilinear_kernel(self._record(k), comps, *args, w, out)
+            return tuple(out.reshape((comps.size, *shape)))
+
+        return at
 
     def time_span(self) -> tuple[float, float]:
         """First and last record times as floats (``(-inf, inf)`` when steady)."""

@@ -158,8 +158,8 @@ class _Front:
         inside = (grid.x[0] + 2 * h < y[0] - reach_r and y[0] + reach_r < grid.x[1] - 2 * h
                   and grid.y[0] + 2 * h < y[1] - reach_r and y[1] + reach_r < grid.y[1] - 2 * h)
         disc = start_front(flow, grid, y, speed, t0, speed * (t1 - t0), obstacles=obstacles,
-                           clearance=margin + h) if inside else None
-        if disc is not None and abs(disc.tau - (t1 - t0)) <= 1e-9 * max(1.0, t1 - t0):
+                           clearance=margin + h, shrink=False) if inside else None
+        if disc is not None:
             self.exact = True
             self.disc = disc
             self.points = _resample(disc.polygon, spacing, closed=True)

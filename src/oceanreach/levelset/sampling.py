@@ -15,6 +15,11 @@ flows cost O(nx + ny) transcendental calls) and interpolated in time inside the 
 
 from __future__ import annotations
 
+import hashlib
+import weakref
+from collections import OrderedDict
+
+import numba as nb
 import numpy as np
 
 from oceanreach.errors import FlowError
@@ -23,6 +28,64 @@ from oceanreach.grid import Grid
 from oceanreach.levelset.kernels import GHOST
 
 __all__ = ["FlowSampler"]
+
+#: Face samples shared by the solves of a process: ``flow -> {(grid, knot): (u, v, speed)}``.
+#: A formation plans dozens of short solves in one flow on one grid, each needing the same
+#: knots; flows are taken to be immutable (their velocity depends on x, y and t only).
+_SHARED: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+#: Bytes of samples kept, over all flows (least recently used first out).
+SHARED_BYTES = 256 * 2**20
+_shared_size = [0]
+
+
+@nb.njit(cache=True, nogil=True)
+def _store(values, open_, dst):  # pragma: no cover - compiled
+    # dst = values on open faces, 0 elsewhere; returns (max |value|, j, i of a non-finite
+    # open value or -1)
+    big = 0.0
+    for j in range(values.shape[0]):
+        for i in range(values.shape[1]):
+            if not open_[j, i]:
+                dst[j, i] = 0.0
+                continue
+            a = values[j, i]
+            if not np.isfinite(a):
+                return big, j, i
+            dst[j, i] = a
+            big = max(big, abs(a))
+    return big, -1, -1
+
+
+def _grid_key(grid: Grid) -> tuple:
+    land = b"" if grid.land is None else hashlib.sha1(np.ascontiguousarray(grid.land)).digest()
+    return (tuple(map(float, grid.x)), tuple(map(float, grid.y)), grid.nx, grid.ny, land)
+
+
+def _shared_get(flow, key):
+    try:
+        table = _SHARED.get(flow)
+    except TypeError:  # not weakly referenceable: no sharing
+        return None
+    if table is None or key not in table:
+        return None
+    table.move_to_end(key)
+    return table[key]
+
+
+def _shared_put(flow, key, entry) -> None:
+    try:
+        table = _SHARED.setdefault(flow, OrderedDict())
+    except TypeError:
+        return
+    size = entry[0].nbytes + entry[1].nbytes
+    if size > SHARED_BYTES:
+        return
+    table[key] = entry
+    _shared_size[0] += size
+    while _shared_size[0] > SHARED_BYTES:  # the oldest entry of the largest table goes
+        victim = max(_SHARED.values(), key=len)
+        _, (u, v, _s) = victim.popitem(last=False)
+        _shared_size[0] -= u.nbytes + v.nbytes
 
 
 class FlowSampler:
@@ -46,13 +109,18 @@ class FlowSampler:
         vopen = np.zeros((ny + 1, nx), dtype=bool)
         vopen[1:-1, :] = water[1:, :] & water[:-1, :]
         self._uopen, self._vopen = uopen, vopen
+        # u on the x-faces, v on the y-faces: the same points at every sample
+        self._at_u = flow.sampler(grid.xf[None, :], grid.yc[:, None], ("u",))
+        self._at_v = flow.sampler(grid.xc[None, :], grid.yf[:, None], ("v",))
         NY, NX = ny + 2 * g, nx + 2 * g
         # one snapshot a slot: the time interpolation streams each contiguously
         self.stack_u = np.zeros((self.SLOTS, NY, NX + 1))
         self.stack_v = np.zeros((self.SLOTS, NY + 1, NX))
         self._slot_key: list[object] = [None] * self.SLOTS
         self._slot_speed = np.zeros(self.SLOTS)
-        self.samples = 0
+        self._grid_key = _grid_key(grid)
+        self.samples = 0  # fresh samples of the flow
+        self.shared = 0  # samples taken from an earlier solve in the same flow and grid
         if flow.steady:
             self.mode = "steady"
         elif flow.time_knots(0.0, 0.0) is not None:
@@ -67,22 +135,34 @@ class FlowSampler:
     def _sample(self, slot: int, t: float, key: object) -> None:
         grid, g = self.grid, GHOST
         ny, nx = grid.ny, grid.nx
-        uu, _ = self.flow.velocity(grid.xf[None, :], grid.yc[:, None], t)
-        _, vv = self.flow.velocity(grid.xc[None, :], grid.yf[:, None], t)
-        uu = np.where(self._uopen, np.asarray(uu, dtype=float), 0.0)
-        vv = np.where(self._vopen, np.asarray(vv, dtype=float), 0.0)
-        for name, arr in (("u", uu), ("v", vv)):
-            bad = ~np.isfinite(arr)
-            if bad.any():
-                j, i = np.argwhere(bad)[0]
+        shared = None if self.mode == "every-step" else (self._grid_key, key, getattr(self, "spacing", None))
+        entry = None if shared is None else _shared_get(self.flow, shared)
+        if entry is not None:
+            uu, vv, speed = entry
+            self.stack_u[slot, g : g + ny, g : g + nx + 1] = uu
+            self.stack_v[slot, g : g + ny + 1, g : g + nx] = vv
+            self._slot_key[slot] = key
+            self._slot_speed[slot] = speed
+            self.shared += 1
+            return
+        (uu,) = self._at_u(t)
+        (vv,) = self._at_v(t)
+        du = self.stack_u[slot, g : g + ny, g : g + nx + 1]
+        dv = self.stack_v[slot, g : g + ny + 1, g : g + nx]
+        speeds = []
+        for name, arr, open_, dst in (("u", uu, self._uopen, du), ("v", vv, self._vopen, dv)):
+            big, j, i = _store(np.asarray(arr, dtype=float), open_, dst)
+            if j >= 0:
+                self._slot_key[slot] = None  # a half-written slot holds nothing
                 xs = grid.xf if name == "u" else grid.xc
                 ys = grid.yc if name == "u" else grid.yf
                 raise FlowError.not_finite(name, arr[j, i], xs[i], ys[j], t)
-        self.stack_u[slot, g : g + ny, g : g + nx + 1] = uu
-        self.stack_v[slot, g : g + ny + 1, g : g + nx] = vv
+            speeds.append(big)
         self._slot_key[slot] = key
-        self._slot_speed[slot] = float(np.hypot(np.abs(uu).max(), np.abs(vv).max()))
+        self._slot_speed[slot] = float(np.hypot(*speeds))
         self.samples += 1
+        if shared is not None:
+            _shared_put(self.flow, shared, (du.copy(), dv.copy(), self._slot_speed[slot]))
 
     def _ensure(self, keys_times: list[tuple[object, float]]) -> list[int]:
         wanted = {k for k, _ in keys_times}

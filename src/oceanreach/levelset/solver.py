@@ -242,7 +242,8 @@ def reach(
         settings=settings, obstacles=tuple(obstacles), history=history,
         stats={
             "steps": steps, "rebuilds": rebuilds, "active_cell_steps": cell_steps,
-            "flow_samples": sampler.samples, "wall_s": wall, "stop": stop_reason,
+            "flow_samples": sampler.samples, "flow_samples_shared": sampler.shared, "wall_s": wall,
+            "stop": stop_reason,
             "dt_last": float(dt),
         },
     )

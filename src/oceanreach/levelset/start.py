@@ -201,7 +201,8 @@ def _rays(flow, start, t0, tau, speed, M, n, delta, grid):
 
 
 def start_front(flow: Flow, grid: Grid, start, speed: float, t0: float, radius: float,
-                *, n: int = 24, obstacles=(), clearance: float = 0.0) -> StartFront:
+                *, n: int = 24, obstacles=(), clearance: float = 0.0,
+                shrink: bool = True) -> StartFront | None:
     """The start front of size ``radius`` (τ = radius / F), halved until it neither touches
     land nor leaves the domain nor has folded (a caustic), and until its rays stay
     ``clearance`` away from every obstacle (at the rays' own times).
@@ -213,6 +214,9 @@ def start_front(flow: Flow, grid: Grid, start, speed: float, t0: float, radius: 
     on a coast's corner in a sheared current: the rays that reach the coast stop there and
     their chord crosses the others) is halved further, to half a cell at the least; arrival
     times near such a start are then accurate to about a cell.
+
+    ``shrink=False`` asks for the front of the full ``radius`` only: None when it folds, touches
+    land or an obstacle, or leaves the domain.
     """
     h = max(grid.dx, grid.dy)
     M = int(max(256, np.ceil(2 * np.pi * radius / (0.25 * min(grid.dx, grid.dy)))))
@@ -223,6 +227,8 @@ def start_front(flow: Flow, grid: Grid, start, speed: float, t0: float, radius: 
         times, xs, ps = _rays(flow, start, t0, tau, speed, M, n, delta, grid)
         poly = xs[-1]
         if not _simple(poly):
+            if not shrink:
+                return None
             if tau <= 0.25 * smallest * (1 + 1e-9):
                 raise RuntimeError("the start front folds even at half a cell: the current's "
                                    "gradient is unresolved by the grid near the start")
@@ -232,6 +238,8 @@ def start_front(flow: Flow, grid: Grid, start, speed: float, t0: float, radius: 
         hi = np.array([grid.x[1], grid.y[1]]) - 1.5 * h
         clear = bool(((poly > lo) & (poly < hi)).all()) and not _touches_land(grid, xs, h) \
             and _clear_of(obstacles, times, xs, clearance)
+        if not shrink and not clear:
+            return None
         if clear or tau <= smallest * (1 + 1e-9):
             break
         tau = max(0.5 * tau, smallest)
@@ -263,11 +271,15 @@ def _touches_land(grid: Grid, xs: np.ndarray, margin: float) -> bool:
     pts = xs.reshape(-1, 2)
     lo = pts.min(axis=0) - margin
     hi = pts.max(axis=0) + margin
-    X, Y = np.meshgrid(grid.xc, grid.yc)
-    box = (X > lo[0]) & (X < hi[0]) & (Y > lo[1]) & (Y < hi[1])
-    if not (box & grid.land).any():
+    # the cells whose centres lie in the box around the rays
+    i0, i1 = np.searchsorted(grid.xc, [lo[0], hi[0]], side="right")
+    j0, j1 = np.searchsorted(grid.yc, [lo[1], hi[1]], side="right")
+    X, Y = np.meshgrid(grid.xc[i0:i1], grid.yc[j0:j1])
+    land = grid.land[j0:j1, i0:i1]
+    box = (X > lo[0]) & (X < hi[0]) & (Y > lo[1]) & (Y < hi[1]) & land
+    if not box.any():
         return False
-    lx, ly = X[box & grid.land], Y[box & grid.land]
+    lx, ly = X[box], Y[box]
     d = np.min(np.hypot(pts[:, None, 0] - lx[None], pts[:, None, 1] - ly[None]), axis=0)
     return bool((d < margin).any() or (signed_distance(xs[-1], np.stack([lx, ly], 1)) < 0).any())
 

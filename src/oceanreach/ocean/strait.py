@@ -72,6 +72,9 @@ class StraitSetup:
     perturbation : float
         Amplitude of the initial transverse bump in the conduit (velocity units; 0 keeps the
         flow symmetric up to round-off).
+    skew : float
+        A steady odd tilt of the inflow, ``U (1 + skew sin(2π (y - y_lo) / h))`` (its flux is
+        ``U h`` whatever the skew): a lasting asymmetry, where the initial bump is flushed out.
     t_end : float
         Default end time of :meth:`StraitModel.run` (the paper releases vehicles at t = 6).
     length : float
@@ -86,6 +89,7 @@ class StraitSetup:
     re: float = 250.0
     dt: float = 2e-3
     perturbation: float = 0.05
+    skew: float = 0.0
     t_end: float = 12.0
     length: float = 11.0
     conduit_length: float = 1.0
@@ -99,6 +103,9 @@ class StraitSetup:
         for name in ("re", "dt", "t_end", "length", "conduit_length", "conduit_width", "inflow"):
             _number(name, getattr(self, name), positive=True)
         _number("perturbation", self.perturbation, positive=False)
+        _number("skew", self.skew, positive=False)
+        if abs(self.skew) >= 1.0:
+            raise InvalidInput(f"strait skew = {self.skew!r}: must be in (-1, 1) (the inflow stays positive)")
         if not self.conduit_width < 1.0:
             raise InvalidInput(f"strait conduit_width = {self.conduit_width!r}: must be < 1 (H)")
         if not self.conduit_length < self.length:
@@ -165,9 +172,14 @@ class StraitModel(OceanModel):
         y_lo, y_hi = grid.yf[lo], grid.yf[hi]
         speed = setup.inflow
 
+        skew = setup.skew
+        width = y_hi - y_lo
+
         def profile(y: np.ndarray) -> np.ndarray:
-            # uniform across the conduit; the land rows are masked by the frame anyway
-            return np.where((y > y_lo) & (y < y_hi), speed, 0.0)
+            # uniform across the conduit, tilted by an odd (flux-free) skew; the land rows are
+            # masked by the frame anyway
+            tilt = 1.0 + skew * np.sin(2.0 * np.pi * (y - y_lo) / width)
+            return np.where((y > y_lo) & (y < y_hi), speed * tilt, 0.0)
 
         boundaries = Boundaries(west=Boundary(kind="inflow", profile=profile),
                                 east=Boundary(kind="outflow"))

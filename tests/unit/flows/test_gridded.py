@@ -272,3 +272,28 @@ def test_dask_backed_matches_eager():
     pytest.importorskip("dask")
     ds = make_ds()
     assert_same_flow(GriddedFlow(ds.chunk({"time": 1})), GriddedFlow(ds))
+
+
+def test_lookup_table_locates_like_a_binary_search():
+    # random coordinates, and the edge-padded centres of model output (half cells at the ends)
+    from oceanreach.flows.gridded import _Axis
+
+    rng = np.random.default_rng(7)
+    coords = [np.unique(rng.uniform(-5, 5, rng.integers(3, 60))) for _ in range(60)]
+    coords.append(np.concatenate([[0.0], (np.arange(60) + 0.5) / 60, [1.0]]))
+    for c in coords:
+        q = np.concatenate([rng.uniform(c[0], c[-1], 400), c])
+        i, f = _Axis(c).locate(q)
+        np.testing.assert_array_equal(i, np.clip(np.searchsorted(c, q, side="right") - 1, 0, c.size - 2))
+        np.testing.assert_allclose(c[i] + f * (c[i + 1] - c[i]), q, rtol=0, atol=1e-12)
+
+
+def test_sampler_at_fixed_points_equals_velocity():
+    rng = np.random.default_rng(3)
+    flow = GriddedFlow(make_ds())
+    x, y = random_points(rng)
+    at = flow.sampler(x, y)
+    for t in (0.0, 3.7, 25.0, 39.9):
+        for a, b in zip(at(t), flow.velocity(x, y, t), strict=True):
+            np.testing.assert_array_equal(a, b)
+        np.testing.assert_allclose(at(t)[0], lin_u(x, y, t), **TOL)

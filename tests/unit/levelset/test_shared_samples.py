@@ -1,0 +1,38 @@
+"""Solves in the same flow on the same grid share the flow's face samples, and only then."""
+
+import numpy as np
+import xarray as xr
+
+import oceanreach as orc
+
+
+def _flow():
+    t = np.linspace(0.0, 12.0, 25)
+    x = np.linspace(0.0, 2.0, 21)
+    y = np.linspace(0.0, 1.0, 11)
+    tt, yy, xx = np.meshgrid(t, y, x, indexing="ij")
+    ds = xr.Dataset({"u": (("time", "y", "x"), 0.05 * np.cos(yy + 0.3 * tt)),
+                     "v": (("time", "y", "x"), 0.03 * np.sin(xx - 0.2 * tt))},
+                    coords={"time": t, "y": y, "x": x})
+    return orc.flows.GriddedFlow(ds)
+
+
+def test_second_solve_reuses_the_samples_and_gives_the_same_answer():
+    flow = _flow()
+    grid = orc.Grid(x=(0.0, 2.0), y=(0.0, 1.0), shape=(60, 30))
+    kw = dict(start=(0.3, 0.4), speed=0.2, goals=[(1.5, 0.6)])
+    first = orc.reach(flow, grid, **kw)
+    second = orc.reach(flow, grid, **kw)
+    assert first.stats["flow_samples"] > 0 and first.stats["flow_samples_shared"] == 0
+    assert second.stats["flow_samples"] == 0
+    assert second.stats["flow_samples_shared"] == first.stats["flow_samples"]
+    np.testing.assert_array_equal(first.arrival, second.arrival)
+    # another land mask is another set of faces: sampled afresh
+    land = np.zeros((30, 60), dtype=bool)
+    land[20:25, 40:45] = True
+    third = orc.reach(flow, orc.Grid(x=(0.0, 2.0), y=(0.0, 1.0), shape=(60, 30), land=land), **kw)
+    assert third.stats["flow_samples_shared"] == 0 and third.stats["flow_samples"] > 0
+    # and another flow object with the same data too
+    fourth = orc.reach(_flow(), grid, **kw)
+    assert fourth.stats["flow_samples_shared"] == 0
+    np.testing.assert_array_equal(fourth.arrival, first.arrival)
