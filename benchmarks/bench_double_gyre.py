@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 import oceanreach as orc
+from oceanreach.levelset.sampling import clear_shared
 
 PROBLEM = dict(start=(0.3, 0.3), speed=0.2, t0=0.0)
 GOAL = (1.7, 0.7)
@@ -31,6 +32,7 @@ def ours(shape, preset, repeat=3):
     grid = orc.Grid(x=(0.0, 2.0), y=(0.0, 1.0), shape=shape)
     best = None
     for _ in range(repeat):
+        clear_shared()  # each solve samples the flow afresh (no sharing between repeats)
         t = time.perf_counter()
         res = orc.reach(flow, grid, goals=[GOAL], settings=orc.Settings.preset(preset), **PROBLEM)
         wall = time.perf_counter() - t

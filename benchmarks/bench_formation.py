@@ -15,6 +15,7 @@ import time
 
 import oceanreach as orc
 from oceanreach.formation import RegularPolygon, plan_formation
+from oceanreach.levelset.sampling import clear_shared
 from oceanreach.ocean import cached_run, double_gyre, to_flow
 from oceanreach.scenarios import load
 
@@ -35,6 +36,7 @@ def main() -> None:
           f"{'max combos':>12}{'gamma mean':>12}{'gamma max':>11}")
     for name, followers, score in cases:
         for N in (3, 11, 15):
+            clear_shared()  # each solve samples the flow afresh (no sharing between repeats)
             t = time.perf_counter()
             g = plan_formation(flow, grid, leader_start=LEADER, leader_goal=(0.8, 0.8), followers=followers,
                                speed=20.0, t0=0.05, N=N, score=score, d_max=0.15)

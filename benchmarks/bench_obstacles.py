@@ -18,6 +18,7 @@ import time
 import numpy as np
 
 import oceanreach as orc
+from oceanreach.levelset.sampling import clear_shared
 from oceanreach.ocean import cached_run, strait, to_flow
 from oceanreach.ocean.strait import StraitSetup, strait_grid
 from oceanreach.scenarios import load
@@ -37,6 +38,7 @@ def obstacles(_params):
 def solve(flow, grid, obs, repeat):
     best = None
     for _ in range(repeat):
+        clear_shared()  # each solve samples the flow afresh (no sharing between repeats)
         t = time.perf_counter()
         res = orc.reach(flow, grid, start=PARAMETERS["start"], goals=list(GOALS), speed=PARAMETERS["speed"],
                         t0=PARAMETERS["release"], t_max=PARAMETERS["t_max"], obstacles=obs)

@@ -61,7 +61,8 @@ def main() -> None:
     grid = orc.Grid(x=(0, 1), y=(0, 1), shape=(args.plan, args.plan))
     still = orc.plan(orc.flows.Uniform(u=0.0, v=0.0), grid, start=START, goal=GOAL, speed=SPEED,
                      settings=args.settings).duration
-    print(f"double gyre {args.n}x{args.n}, dt = {args.dt:g}, a = {args.wind_amplitude:g}; planning grid {args.plan}x{args.plan}, "
+    print(f"double gyre {args.n}x{args.n}, dt = {args.dt:g}, a = {args.wind_amplitude:g}; "
+          f"planning grid {args.plan}x{args.plan}, "
           f"preset {args.settings}; snapshots every {args.save_every:g}")
     print(f"still water: exact {T_STILL:.5f}, planner {still:.5f}; paper T* = {T_PAPER}\n")
     head = (f"{'t_s':>7}{'|V| release':>13}{'|V| mission':>13}{'T*':>10}{'T*-0.0424':>11}"

@@ -27,7 +27,7 @@ from oceanreach.flows.base import Flow
 from oceanreach.grid import Grid
 from oceanreach.levelset.kernels import GHOST
 
-__all__ = ["FlowSampler"]
+__all__ = ["FlowSampler", "clear_shared"]
 
 #: Face samples shared by the solves of a process: ``flow -> {(grid, knot): (u, v, speed)}``.
 #: A formation plans dozens of short solves in one flow on one grid, each needing the same
@@ -54,6 +54,12 @@ def _store(values, open_, dst):  # pragma: no cover - compiled
             dst[j, i] = a
             big = max(big, abs(a))
     return big, -1, -1
+
+
+def clear_shared() -> None:
+    """Forget the face samples shared between solves (benchmarks time each solve cold)."""
+    _SHARED.clear()
+    _shared_size[0] = 0
 
 
 def _grid_key(grid: Grid) -> tuple:
