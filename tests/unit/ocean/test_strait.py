@@ -35,6 +35,18 @@ def test_initial_perturbation_breaks_the_mirror_symmetry():
     assert np.abs(bumped.v + bumped.v[::-1]).max() > 1e-2  # amplitude 0.05 before projection
 
 
+def test_skewed_inflow_is_odd_and_carries_the_same_flux():
+    plain, skewed = strait(n=18, perturbation=0.0), strait(n=18, perturbation=0.0, skew=0.1)
+    u0, u1 = plain.state.u[:, 0], skewed.state.u[:, 0]
+    wet = u0 > 0
+    # uniform U = 1 in the conduit, tilted by ±10 %: faster on one side, slower on the other
+    np.testing.assert_allclose(u0[wet], 1.0, rtol=0, atol=1e-14)
+    tilt = u1[wet] - 1.0
+    assert tilt.max() > 0.05 and tilt.min() < -0.05
+    np.testing.assert_allclose(tilt, -tilt[::-1], rtol=0, atol=1e-14)  # odd about y = 1/2
+    assert flux_through(skewed, 0) == pytest.approx(flux_through(plain, 0), abs=1e-14)
+
+
 def test_run_conserves_mass_and_stays_divergence_free():
     model = strait(n=18)
     ds = model.run(2.0, save_every=1.0)
@@ -93,6 +105,7 @@ def test_inflow_develops_towards_the_parabola_in_a_long_conduit():
         ({"t_end": 0.0}, "strait t_end = 0.0"),
         ({"conduit_width": 1.5}, "conduit_width = 1.5"),
         ({"conduit_length": 12.0}, "conduit_length = 12.0"),
+        ({"skew": 1.0}, "strait skew = 1.0"),
     ],
 )
 def test_bad_overrides_name_the_key(overrides, words):
