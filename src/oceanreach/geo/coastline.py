@@ -31,6 +31,7 @@ from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 import shapely
+import shapely.ops
 
 from oceanreach.errors import InvalidInput, PlanningError
 from oceanreach.geo.projection import GeoRegion, LocalProjection, _rectangle_outline
@@ -173,6 +174,24 @@ def _cut(parts: list, holes: list) -> list:
         for i in tree.query(hole, predicate="intersects"):
             out[i] = out[i].difference(hole)
     return _flat_polygons(out)
+
+
+def _arc(ring: shapely.LinearRing, s0: float, s1: float) -> np.ndarray:
+    """The vertices of ``ring`` met going the shorter way from arc length ``s0`` to ``s1``, in
+    order (the end points themselves excluded)."""
+    c = shapely.get_coordinates(ring)[:-1]  # closed ring: the last vertex repeats the first
+    s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(np.vstack([c, c[:1]]), axis=0).T))])
+    L, s = s[-1], s[:-1]
+    forward = (s1 - s0) % L
+    if forward <= L - forward:
+        d = (s - s0) % L
+        inside = d < forward
+        order = np.argsort(d[inside])
+    else:
+        d = (s0 - s) % L
+        inside = d < L - forward
+        order = np.argsort(d[inside])
+    return c[inside][order]
 
 
 @dataclass(frozen=True)
@@ -324,6 +343,82 @@ class Coastline:
             return p
 
         return keep_out
+
+    def detour(self, route: Route, proj: LocalProjection | None = None, margin: float = 50.0,
+               passes: int = 8) -> Route:
+        """The route with every stretch that cuts land replaced by the shorter way around the
+        land it cuts, ``margin`` metres off the coast.
+
+        A route planned on a grid mask may cut land thinner than a cell (a headland, an islet
+        the mask does not hold) between two of its points, both in the sea. Each such straight
+        stretch ``a → b`` becomes ``a →`` the entry into the coast's ``margin`` buffer ``→``
+        the shorter arc of the buffer's outline ``→`` the exit ``→ b``; the new points get
+        times in proportion to the distance along the new stretch (``a`` and ``b`` keep theirs,
+        so the arrival time is unchanged), and headings interpolated from the route's own.
+        Stretches starting or ending inside land itself are left as they are. Repeated until no
+        stretch cuts land or after ``passes`` passes. ``info["detour_m"]`` holds the added
+        length, ``info["detour_stretch"]`` the largest ratio of a repaired stretch's new length
+        to its old one (the vehicle covers it that much faster over ground).
+        """
+        P = self._in(proj)
+        t = np.asarray(route.t, dtype=float)
+        xy = np.asarray(route.xy, dtype=float)
+        buffered: dict[int, shapely.LinearRing] = {}
+        added, stretch = 0.0, 1.0
+        for _ in range(passes):
+            lines = shapely.linestrings(np.stack([xy[:-1], xy[1:]], axis=1))
+            seg, part = P.tree.query(lines, predicate="intersects")
+            if seg.size == 0:
+                break
+            first = {}
+            for k, j in zip(seg.tolist(), part.tolist(), strict=True):
+                first.setdefault(k, j)
+            new_t, new_xy = [t[:1]], [xy[:1]]
+            for k in range(len(xy) - 1):
+                arc = None if k not in first else \
+                    self._around(P, buffered, first[k], xy[k], xy[k + 1], margin)
+                if arc is not None:
+                    pts = np.vstack([xy[k], arc, xy[k + 1]])
+                    s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(pts, axis=0).T))])
+                    old = float(np.hypot(*(xy[k + 1] - xy[k])))
+                    added += s[-1] - old
+                    stretch = max(stretch, s[-1] / old if old > 0 else np.inf)
+                    new_t.append(t[k] + (t[k + 1] - t[k]) * s[1:-1] / s[-1])
+                    new_xy.append(arc)
+                new_t.append(t[k + 1 : k + 2])
+                new_xy.append(xy[k + 1 : k + 2])
+            t2, xy2 = np.concatenate(new_t), np.vstack(new_xy)
+            if t2.size == t.size:
+                break
+            t, xy = t2, xy2
+        if t.size == np.asarray(route.t).size:
+            return route
+        from dataclasses import replace
+
+        return replace(route, t=t, xy=xy, heading=route.heading_at(t),
+                       info={**route.info, "detour_m": added, "detour_stretch": stretch})
+
+    @staticmethod
+    def _around(P: _Projected, buffered: dict, j: int, a, b, margin: float):
+        # the points of the shorter way from a to b around land part j (None if not possible)
+        part = P.parts[j]
+        if shapely.contains_xy(part, a[0], a[1]) or shapely.contains_xy(part, b[0], b[1]):
+            return None
+        if j not in buffered:
+            grown = shapely.buffer(part, margin)
+            buffered[j] = (grown, grown.exterior if hasattr(grown, "exterior") else None)
+        grown, ring = buffered[j]
+        if ring is None:
+            return None
+        line = shapely.LineString([a, b])
+        inter = shapely.intersection(line, grown)
+        if inter.is_empty:
+            return None
+        s = [line.project(shapely.Point(c)) for c in shapely.get_coordinates(inter)]
+        entry, leave = line.interpolate(min(s)), line.interpolate(max(s))
+        s0, s1 = ring.project(entry), ring.project(leave)
+        pts = _arc(ring, s0, s1)
+        return np.vstack([shapely.get_coordinates(entry), pts, shapely.get_coordinates(leave)])
 
     def land_length(self, route: Route, proj: LocalProjection | None = None) -> float:
         """Length in metres of a route's polyline that lies on land (0.0 for a route that stays

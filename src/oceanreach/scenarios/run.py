@@ -37,7 +37,7 @@ import numpy as np
 from oceanreach.errors import InvalidInput, UnreachableGoal
 from oceanreach.io.outputs import reach_dataset, write_netcdf, write_routes_csv, write_summary
 from oceanreach.levelset.settings import Settings
-from oceanreach.planning.plan import plan_many
+from oceanreach.planning.plan import check_clearance, plan_many
 from oceanreach.scenarios import schema as S
 from oceanreach.scenarios.build import Problem, build
 
@@ -192,6 +192,24 @@ def _plan(problem: Problem, report) -> dict:
         groups.append(_formation(problem, f, settings, report, keep_out))
         _solve(solves, [groups[-1]["result"].leader], f"formation-{k + 1}", [f"{f.name}/{f.leader.name}"],
                bool(obs))
+    if keep_out is not None:
+        # the grid's mask misses land thinner than a cell: go round what the routes still cut
+        coast, proj = problem.geo.coastline, problem.geo.projection
+
+        def around(r, blind=False):
+            out = coast.detour(r, proj)
+            if out is r or not obs:
+                return out
+            if blind:
+                h = min(grid.dx, grid.dy)
+                return replace(out, clearances=tuple(o.clearance_along(out.t, out.xy, spacing=0.1 * h)
+                                                     for o in obs))
+            return replace(out, clearances=check_clearance(out, obs, grid))
+
+        aware = [around(r) for r in aware]
+        blind = [around(r, blind=True) for r in blind]
+        for g in groups:
+            g["routes"] = [around(r) for r in g["routes"]]
     return {"aware": aware, "blind": blind, "unreached": sorted(set(unreached)), "solves": solves,
             "formations": groups}
 
@@ -317,6 +335,8 @@ def _geo_outputs(stage: Path, problem: Problem, routes: list, blind: list) -> di
                  "duration_days": r.duration / 86400.0, "length_km": r.length / 1e3}
         if geo.coastline is not None:
             entry["on_land_m"] = geo.coastline.land_length(r, geo.projection)
+            entry["detour_m"] = float(r.info.get("detour_m", 0.0))
+            entry["detour_stretch"] = float(r.info.get("detour_stretch", 1.0))
         out["routes"].append(entry)
     return out
 

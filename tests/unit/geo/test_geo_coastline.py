@@ -190,3 +190,35 @@ def test_keep_off_moves_a_point_on_land_just_into_the_sea(cebu):
     assert np.hypot(*(out - inland)) == pytest.approx(coast + 50.0, abs=1.0)
     sea = np.array(proj.forward(124.3, 9.6))  # the Bohol Sea
     assert np.array_equal(keep_off(sea), sea)
+
+
+def test_detour_around_an_islet_smaller_than_a_cell():
+    """A straight stretch through a round islet of radius R becomes the half circle of radius
+    R + margin around it: length 2 d - 2 (R + m) + π (R + m) for a stretch of length 2 d."""
+    region = GeoRegion(lon=(0.0, 1.0), lat=(0.0, 1.0), resolution=3000.0)
+    proj = region.projection
+    cx, cy = proj.forward(0.5, 0.5)
+    R, m, d = 1200.0, 50.0, 5000.0
+    ring = np.column_stack(proj.inverse(*(np.array([cx, cy])[:, None]
+                                          + R * np.array([np.cos(np.linspace(0, 2 * np.pi, 2001)),
+                                                          np.sin(np.linspace(0, 2 * np.pi, 2001))]))))
+    coast = Coastline(land=shapely.MultiPolygon([shapely.Polygon(ring)]), region=region, resolution="h",
+                      bounds=(0.0, 0.0, 1.0, 1.0))
+    xy = np.array([[cx - d, cy + 100.0], [cx + d, cy + 100.0], [cx + 2 * d, cy + 100.0]])
+    route = Route(t=np.array([0.0, 1e4, 2e4]), xy=xy, heading=np.zeros(3), speed=1.0, start=tuple(xy[0]),
+                  goal=tuple(xy[-1]), t0=0.0, arrival_time=2e4)
+    assert coast.land_length(route) > 2000.0
+    fixed = coast.detour(route, margin=m)
+    assert coast.land_length(fixed) == 0.0
+    np.testing.assert_array_equal(fixed.xy[[0, -1]], xy[[0, -1]])
+    assert fixed.arrival_time == route.arrival_time and np.all(np.diff(fixed.t) > 0)
+    assert 1e4 in fixed.t  # the points of the route keep their times
+    # the chord at 100 m from the centre: entry and exit at ±sqrt(r² - 100²), r = R + m
+    r = R + m
+    half = np.sqrt(r**2 - 100.0**2)
+    over = r * (np.pi - 2 * np.arcsin(100.0 / r))  # the shorter way round: over the top
+    assert fixed.info["detour_m"] == pytest.approx(over - 2 * half, rel=2e-3)
+    assert np.all(fixed.xy[1:-2, 1] > cy)
+    # a route that stays in the sea is returned as it is
+    sea = _straight_route(region, (0.1, 0.1), (0.2, 0.1))
+    assert coast.detour(sea) is sea
