@@ -31,8 +31,8 @@ def test_glider_avoids_the_patrols_and_stays_off_land(cache, tmp_path):
     assert {v["name"] for v in s["vehicles"]} == {"glider", "glider-b"}
     for v in s["vehicles"]:  # clear of both patrols at every time (a tenth of a cell of slack)
         assert min(c["clearance"] for c in v["clearances"]) > -0.1 * 15e3
-    for r in s["geographic"]["routes"]:
-        assert r["on_land_m"] < 15e3  # less than a cell of the coarse grid across a headland
+    for r in s["geographic"]["routes"]:  # off the polygons too, round land the grid misses
+        assert r["on_land_m"] == 0.0 and r["detour_m"] >= 0.0
     for c in s["comparison"]:
         assert c["delay"] > -0.05 * 86400  # avoiding is never faster, beyond the solver's error
     assert (out / "routes.geojson").exists() and (out / "routes.gpx").exists()
@@ -57,4 +57,5 @@ def test_two_groups_keep_their_triangles(cache, tmp_path):
             d = [((a[0] - b[0]) ** 2 + (a[1] - b[1]) ** 2) ** 0.5
                  for i, a in enumerate(pts) for b in pts[i + 1:]]
             assert max(d) <= 40e3
+    assert all(r["on_land_m"] == 0.0 for r in s["geographic"]["routes"])
     assert (out / "formation-south.png").exists() and (out / "formation-north.png").exists()

@@ -162,7 +162,7 @@ class _Front:
         if disc is not None:
             self.exact = True
             self.disc = disc
-            self.points = _resample(disc.polygon, spacing, closed=True)
+            self.points = self._off_land(_resample(disc.polygon, spacing, closed=True))
             return
         if speed * (t1 - t0) < 4.0 * h:
             # too short an interval for the level set to resolve: the rays at t1, where they
@@ -175,7 +175,7 @@ class _Front:
             keep = np.array([grid.contains(px, py) and grid.is_water(px, py) for px, py in pts])
             for ob in obstacles:
                 keep &= ob.signed_distance(pts[:, 0], pts[:, 1], t1) > margin
-            self.points = pts[keep]
+            self.points = self._off_land(pts[keep])
             return
         self.exact = False
         radius = (speed + vmax) * (t1 - t0) + (settings.band_width + 4) * h
@@ -192,11 +192,21 @@ class _Front:
         if pts.shape[0]:
             inside = np.array([sub.is_water(px, py) for px, py in pts])
             pts = pts[inside]
-        self.points = pts
+        self.points = self._off_land(pts)
+
+    def _off_land(self, pts: np.ndarray) -> np.ndarray:
+        # candidates on land the grid does not hold (keep_out would move them) are no candidates
+        if self.keep_out is None or len(pts) == 0:
+            return pts
+        keep = np.array([np.array_equal(np.asarray(self.keep_out(p), dtype=float), p) for p in pts])
+        return pts[keep]
 
     def segment(self, z, name: str) -> Route:
         if self.exact:
             t, xy, heading = self.disc.track(z)
+            if self.keep_out is not None:  # the rays may cross land the grid does not hold
+                xy = np.array([xy[0], *(np.asarray(self.keep_out(p), dtype=float) for p in xy[1:-1]),
+                               xy[-1]]) if len(xy) > 2 else xy
             return Route(t=t, xy=xy, heading=heading, speed=self.disc.speed, start=tuple(xy[0]),
                          goal=tuple(map(float, z)), t0=self.t0, arrival_time=self.t1, name=name)
         return backtrack(self.result, tuple(map(float, z)), self.t1, name=name, keep_out=self.keep_out)

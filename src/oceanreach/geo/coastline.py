@@ -344,7 +344,7 @@ class Coastline:
 
         return keep_out
 
-    def detour(self, route: Route, proj: LocalProjection | None = None, margin: float = 50.0,
+    def detour(self, route: Route, proj: LocalProjection | None = None, margin: float = 20.0,
                passes: int = 8) -> Route:
         """The route with every stretch that cuts land replaced by the shorter way around the
         land it cuts, ``margin`` metres off the coast.
@@ -355,7 +355,9 @@ class Coastline:
         the shorter arc of the buffer's outline ``→`` the exit ``→ b``; the new points get
         times in proportion to the distance along the new stretch (``a`` and ``b`` keep theirs,
         so the arrival time is unchanged), and headings interpolated from the route's own.
-        Stretches starting or ending inside land itself are left as they are. Repeated until no
+        Stretches starting or ending inside land itself are left as they are. The margin is below
+        :meth:`keep_off`'s, so that the points it moved off land lie outside the buffer (two
+        coasts closer than two margins count as one). Repeated until no
         stretch cuts land or after ``passes`` passes. ``info["detour_m"]`` holds the added
         length, ``info["detour_stretch"]`` the largest ratio of a repaired stretch's new length
         to its old one (the vehicle covers it that much faster over ground).
@@ -405,11 +407,15 @@ class Coastline:
         if shapely.contains_xy(part, a[0], a[1]) or shapely.contains_xy(part, b[0], b[1]):
             return None
         if j not in buffered:
+            # with the land within 2 margins of it: a gap that narrow is no passage
             grown = shapely.buffer(part, margin)
-            buffered[j] = (grown, grown.exterior if hasattr(grown, "exterior") else None)
+            near = P.tree.query(grown, predicate="intersects")
+            if near.size > 1:
+                grown = shapely.union_all(shapely.buffer(P.parts[near], margin))
+                if not hasattr(grown, "exterior"):  # pieces apart: the one around part j
+                    grown = next(g for g in shapely.get_parts(grown) if g.intersects(part))
+            buffered[j] = (grown, grown.exterior)
         grown, ring = buffered[j]
-        if ring is None:
-            return None
         line = shapely.LineString([a, b])
         inter = shapely.intersection(line, grown)
         if inter.is_empty:

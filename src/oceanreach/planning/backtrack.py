@@ -345,6 +345,8 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
     ray_t, ray_xy, ray_heading = disc.track(ps[-1])
     n_ray = ray_t.size - 1
     ray_t, ray_xy, ray_heading = ray_t[:-1], ray_xy[:-1], ray_heading[:-1]
+    if keep_out is not None and len(ray_xy) > 1:  # the start itself stays where it is
+        ray_xy = np.array([ray_xy[0], *(np.asarray(keep_out(q), dtype=float) for q in ray_xy[1:])])
     t_arr = np.concatenate([ray_t, np.array(ts[::-1])])
     xy = np.concatenate([ray_xy, np.array(ps[::-1])])
     # the reported headings are those that make the stored track consistent with Eq. (1):
