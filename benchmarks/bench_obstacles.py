@@ -1,7 +1,7 @@
 """Benchmark: the forward solve of ``strait-obstacles`` with and without its three obstacles.
 
 The flow is the ocean model's ``strait`` run (660 × 60, to t = 20, cached on disk: the first
-call runs the model, about 5 minutes). Both solves start from (1, 1/3) at t = 6 with F = 0.2
+call runs the model, about 2.5 minutes). Both solves start from (1, 1/3) at t = 6 with F = 0.2
 and stop when the nine goals are reached. Prints steps, rebuilds, active cell-steps, wall time
 (best of N, the two cases alternated as the machine's speed drifts; compile time apart) and ns
 per active cell-step, and the extra cost of the obstacles (budget: at most 10 %). With moving

@@ -1,6 +1,7 @@
 """The strait of Section 5.2 (plane 1:3 sudden expansion) on the paper's 660 x 60 grid.
 
     PYTHONPATH=src python validation/strait_expansion.py [--t-end 12] [--n 60] [--re 250]
+                                                         [--skew 0] [--every 1]
 
 Runs ``oceanreach.ocean.strait`` from its perturbed initial state to ``t_end`` (default 12: the
 vehicles are released at t = 6 and plan for several time units after) and prints, every time
@@ -57,11 +58,13 @@ def main() -> None:
     parser.add_argument("--dt", type=float, default=2e-3)
     parser.add_argument("--perturbation", type=float, default=None,
                         help="amplitude of the symmetry breaker (default: the configuration's)")
+    parser.add_argument("--skew", type=float, default=0.0, help="odd tilt of the inflow (StraitSetup.skew)")
+    parser.add_argument("--every", type=float, default=1.0, help="time between printed rows")
     args = parser.parse_args()
 
     t_build = time.perf_counter()
     extra = {} if args.perturbation is None else {"perturbation": args.perturbation}
-    model = strait(n=args.n, re=args.re, dt=args.dt, t_end=args.t_end, **extra)
+    model = strait(n=args.n, re=args.re, dt=args.dt, t_end=args.t_end, skew=args.skew, **extra)
     t_build = time.perf_counter() - t_build
     grid, setup = model.grid, model.setup
     nx, ny = grid.shape
@@ -75,7 +78,7 @@ def main() -> None:
     print("|---|---|---|---|---|---|---|---|---|---|")
     wall, steps = 0.0, 0
     history = []
-    t_out = 1.0
+    t_out = args.every
     while t_out <= args.t_end + 1e-9:
         step0 = model.state.step
         t0 = time.perf_counter()
@@ -93,7 +96,7 @@ def main() -> None:
               f"{long_ / s:.2f} | {short / s:.2f} | {flux_through(model, 0):.6f} | "
               f"{flux_through(model, -1):.6f} | {div:.1e} | {u_step:.3f} | {wall:.1f} |",
               flush=True)
-        t_out += 1.0
+        t_out += args.every
     cell_steps = water * steps
     print(f"\nwall time {wall:.1f} s for {steps} steps to t = {model.state.t:.2f} "
           f"({wall / steps * 1e3:.1f} ms per step, {cell_steps / wall:.3g} cell-steps/s, "

@@ -29,9 +29,10 @@ symmetry-breaking pitchfork of the 1:3 expansion (``Re_Fearn = 40.45``). Read as
 instead (``Re_h = 83``, ``Re_Fearn = 62.5``) the asymmetry grows so slowly that the flow is
 still symmetric to 1 % at t = 16 on a 264 x 24 grid; ``re=250 / 3`` gives that reading.
 Measured (``validation/strait_expansion.py``, 660 x 60): with the default perturbation the
-recirculation zones on the two walls are still of nearly equal extent up to t = 9 (start-up
-eddies split and merge along both walls); the steady asymmetric long/short state is NOT yet
-reached inside the planning window t <= 12.
+recirculation zones on the two walls are mildly unequal in the planning window (first zones
+ending 4.65 and 2.99 H past the step at t = 10, 5.87 and 5.17 at t = 20); run on to t = 120 the
+flow never settles into the steady long/short pair: zones form, split and are shed on both
+walls (the time-dependent regime reported at such Reynolds numbers).
 
 Symmetry breaking. The initial state is the potential flow of the inflow (the projection of
 rest) plus a transverse bump in the conduit,
