@@ -148,6 +148,25 @@ class KinematicDoubleGyre(Flow):
         v = pa * np.cos(np.pi * f) * np.sin(np.pi * y) * dfdx
         return u, v
 
+    def sampler(self, x, y, components=("u", "v")):
+        """As :meth:`Flow.sampler`; the parts that depend on y alone are computed once, so that
+        on a grid (``x`` a row, ``y`` a column) each call costs one product per point."""
+        from oceanreach.flows.base import _components
+
+        pick = _components(components)
+        x = np.asarray(x, dtype=float)
+        y = np.asarray(y, dtype=float)
+        pa = np.pi * self.A
+        cy, sy = -pa * np.cos(np.pi * y), pa * np.sin(np.pi * y)
+
+        def at(t):
+            s = self.eps * np.sin(self.omega * t)
+            f = (s * x + (1.0 - 2.0 * s)) * x
+            parts = (np.sin(np.pi * f) * cy, (np.cos(np.pi * f) * (2.0 * s * x + (1.0 - 2.0 * s))) * sy)
+            return tuple(parts[q] for q in pick)
+
+        return at
+
     def max_speed(self, t0, t1):
         # |V|² ≤ (πA)² [sin²(πf)cos²(πy) + cos²(πf)sin²(πy) |f_x|²] ≤ (πA)² max|f_x|², and on
         # 0 ≤ x ≤ 2, |f_x| = |1 + ε sin(ωt)(2x − 2)| ≤ 1 + 2|ε|.
