@@ -35,7 +35,6 @@ __all__ = ["FlowSampler", "clear_shared"]
 _SHARED: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 #: Bytes of samples kept, over all flows (least recently used first out).
 SHARED_BYTES = 256 * 2**20
-_shared_size = [0]
 
 
 @nb.njit(cache=True, nogil=True)
@@ -59,7 +58,6 @@ def _store(values, open_, dst):  # pragma: no cover - compiled
 def clear_shared() -> None:
     """Forget the face samples shared between solves (benchmarks time each solve cold)."""
     _SHARED.clear()
-    _shared_size[0] = 0
 
 
 def _grid_key(grid: Grid) -> tuple:
@@ -83,15 +81,13 @@ def _shared_put(flow, key, entry) -> None:
         table = _SHARED.setdefault(flow, OrderedDict())
     except TypeError:
         return
-    size = entry[0].nbytes + entry[1].nbytes
-    if size > SHARED_BYTES:
+    if entry[0].nbytes + entry[1].nbytes > SHARED_BYTES:
         return
     table[key] = entry
-    _shared_size[0] += size
-    while _shared_size[0] > SHARED_BYTES:  # the oldest entry of the largest table goes
-        victim = max(_SHARED.values(), key=len)
-        _, (u, v, _s) = victim.popitem(last=False)
-        _shared_size[0] -= u.nbytes + v.nbytes
+    # the tables of flows no longer referenced have gone with them: count what is here
+    while sum(u.nbytes + v.nbytes for t in _SHARED.values() for u, v, _ in t.values()) > SHARED_BYTES:
+        victim = max(_SHARED.values(), key=len)  # the oldest entry of the largest table goes
+        victim.popitem(last=False)
 
 
 class FlowSampler:

@@ -36,3 +36,24 @@ def test_second_solve_reuses_the_samples_and_gives_the_same_answer():
     fourth = orc.reach(_flow(), grid, **kw)
     assert fourth.stats["flow_samples_shared"] == 0
     np.testing.assert_array_equal(fourth.arrival, first.arrival)
+
+
+def test_the_shared_store_keeps_to_its_size(monkeypatch):
+    import gc
+
+    from oceanreach.levelset import sampling
+
+    grid = orc.Grid(x=(0.0, 2.0), y=(0.0, 1.0), shape=(60, 30))
+    one = 8 * ((30 * 61) + (31 * 60))  # the bytes of one sample on this grid
+    monkeypatch.setattr(sampling, "SHARED_BYTES", 5 * one)
+    sampling.clear_shared()
+    flow = _flow()
+    orc.reach(flow, grid, start=(0.3, 0.4), speed=0.2, goals=[(1.5, 0.6)])
+    held = sum(len(t) for t in sampling._SHARED.values())
+    assert held == 5
+    del flow
+    gc.collect()  # a flow gone takes its samples with it, and the next solve may fill the store
+    assert not sampling._SHARED
+    again = _flow()
+    orc.reach(again, grid, start=(0.3, 0.4), speed=0.2, goals=[(1.5, 0.6)])
+    assert sum(len(t) for t in sampling._SHARED.values()) == 5
