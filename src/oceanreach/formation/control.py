@@ -35,7 +35,7 @@ from oceanreach.grid import Grid
 from oceanreach.levelset.settings import Settings
 from oceanreach.levelset.solver import reach
 from oceanreach.levelset.start import StartFront, _rays, start_front
-from oceanreach.planning.backtrack import backtrack
+from oceanreach.planning.backtrack import backtrack, kept_out
 from oceanreach.planning.plan import check_clearance, plan
 from oceanreach.planning.route import Route
 
@@ -205,8 +205,7 @@ class _Front:
         if self.exact:
             t, xy, heading = self.disc.track(z)
             if self.keep_out is not None:  # the rays may cross land the grid does not hold
-                xy = np.array([xy[0], *(np.asarray(self.keep_out(p), dtype=float) for p in xy[1:-1]),
-                               xy[-1]]) if len(xy) > 2 else xy
+                xy = kept_out(xy, self.keep_out, 1, len(xy) - 1)
             return Route(t=t, xy=xy, heading=heading, speed=self.disc.speed, start=tuple(xy[0]),
                          goal=tuple(map(float, z)), t0=self.t0, arrival_time=self.t1, name=name)
         return backtrack(self.result, tuple(map(float, z)), self.t1, name=name, keep_out=self.keep_out)

@@ -255,6 +255,14 @@ def _ridge_branch(result: ReachResult, field, goal, s: float) -> tuple[np.ndarra
     return None, True
 
 
+def kept_out(xy: np.ndarray, keep_out, lo: int, hi: int) -> np.ndarray:
+    """``xy`` (n, 2) with ``keep_out`` applied to the points ``lo`` … ``hi - 1``."""
+    out = np.array(xy, dtype=float)
+    for k in range(lo, hi):
+        out[k] = np.asarray(keep_out(out[k]), dtype=float)
+    return out
+
+
 def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "vehicle",
               step: float | None = None, keep_out=None) -> Route:
     """The time-optimal route from ``result.start`` to ``goal`` (Eq. 8); ``keep_out(p) -> p``,
@@ -345,8 +353,8 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
     ray_t, ray_xy, ray_heading = disc.track(ps[-1])
     n_ray = ray_t.size - 1
     ray_t, ray_xy, ray_heading = ray_t[:-1], ray_xy[:-1], ray_heading[:-1]
-    if keep_out is not None and len(ray_xy) > 1:  # the start itself stays where it is
-        ray_xy = np.array([ray_xy[0], *(np.asarray(keep_out(q), dtype=float) for q in ray_xy[1:])])
+    if keep_out is not None:  # the start itself stays where it is
+        ray_xy = kept_out(ray_xy, keep_out, 1, len(ray_xy))
     t_arr = np.concatenate([ray_t, np.array(ts[::-1])])
     xy = np.concatenate([ray_xy, np.array(ps[::-1])])
     # the reported headings are those that make the stored track consistent with Eq. (1):
