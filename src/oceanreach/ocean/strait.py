@@ -27,7 +27,7 @@ unit length H) is ``Re_H = re / h = 3 re``. Other scalings in the literature:
 With ``Re_h = 250`` (the paper's value; ``Re_Fearn = 187.5``) the 2-D flow is far past the
 symmetry-breaking pitchfork of the 1:3 expansion (``Re_Fearn = 40.45``). Read as ``Re_H = 250``
 instead (``Re_h = 83``, ``Re_Fearn = 62.5``; ``re=250 / 3``) the asymmetry grows slowly and the
-flow settles into one long and one short zone: 3.42 and 1.23 H past the step at t = 100 on
+flow settles into one long and one short zone: 3.42 and 1.23 H past the step at t = 100-120 on
 660 x 60 (3.35 and 1.23 at t = 80; 330 x 30 gives 3.32 and 1.22 at t = 80).
 Measured (``validation/strait_expansion.py``, 660 x 60): with the default perturbation the
 recirculation zones on the two walls are mildly unequal in the planning window (first zones
