@@ -25,3 +25,13 @@ def test_default_sampler_follows_velocity():
     x, y = np.linspace(0, 1, 5)[None, :], np.linspace(0, 2, 3)[:, None]
     (v,) = flow.sampler(x, y, ("v",))(2.0)
     np.testing.assert_array_equal(v, np.broadcast_to(y - 2.0, (3, 5)))
+
+
+def test_unknown_component_is_named():
+    import pytest
+
+    from oceanreach.errors import InvalidInput
+
+    flow = orc.flows.Uniform(u=0.1, v=0.0)
+    with pytest.raises(InvalidInput, match=r"components = \('w',\): need a tuple of 'u' and 'v'"):
+        flow.sampler(0.0, 0.0, ("w",))
