@@ -77,6 +77,10 @@ class StraitSetup:
     skew : float
         A steady odd tilt of the inflow, ``U (1 + skew sin(2π (y - y_lo) / h))`` (its flux is
         ``U h`` whatever the skew): a lasting asymmetry, where the initial bump is flushed out.
+    spinup : float
+        Time run from the initial state before the clock starts: the model's t = 0 is then a
+        developed flow (with ``re = 250 / 3``, ``spinup = 100`` starts from the steady long/short
+        state). 0: the clock starts at the initial state.
     t_end : float
         Default end time of :meth:`StraitModel.run` (the paper releases vehicles at t = 6).
     length : float
@@ -92,6 +96,7 @@ class StraitSetup:
     dt: float = 2e-3
     perturbation: float = 0.05
     skew: float = 0.0
+    spinup: float = 0.0
     t_end: float = 12.0
     length: float = 11.0
     conduit_length: float = 1.0
@@ -106,6 +111,9 @@ class StraitSetup:
             _number(name, getattr(self, name), positive=True)
         _number("perturbation", self.perturbation, positive=False)
         _number("skew", self.skew, positive=False)
+        _number("spinup", self.spinup, positive=False)
+        if self.spinup < 0:
+            raise InvalidInput(f"strait spinup = {self.spinup!r}: must be >= 0")
         if abs(self.skew) >= 1.0:
             raise InvalidInput(f"strait skew = {self.skew!r}: must be in (-1, 1) (the inflow stays positive)")
         if not self.conduit_width < 1.0:
@@ -188,6 +196,9 @@ class StraitModel(OceanModel):
         super().__init__(grid=grid, boundaries=boundaries, physics=Physics(re=setup.re / setup.conduit_width),
                          numerics=Numerics(dt=setup.dt), v=_initial_v(grid, setup))
         self.setup = setup
+        if setup.spinup > 0:
+            super().run(setup.spinup)
+            self.state = replace(self.state, t=0.0, step=0)
 
     def attrs(self) -> dict:
         out = super().attrs()

@@ -47,6 +47,17 @@ def test_skewed_inflow_is_odd_and_carries_the_same_flux():
     assert flux_through(skewed, 0) == pytest.approx(flux_through(plain, 0), abs=1e-14)
 
 
+def test_spinup_starts_the_clock_on_a_developed_flow():
+    spun = strait(n=12, spinup=0.5)
+    assert spun.state.t == 0.0 and spun.state.step == 0
+    ran = strait(n=12)
+    ran.run(0.5)
+    np.testing.assert_array_equal(spun.state.u, ran.state.u)  # the same state, the clock reset
+    ds = spun.run(0.1, save_every=0.1)
+    np.testing.assert_allclose(ds.time, [0.0, 0.1], atol=1e-12)
+    assert ds.attrs["strait_spinup"] == 0.5
+
+
 def test_run_conserves_mass_and_stays_divergence_free():
     model = strait(n=18)
     ds = model.run(2.0, save_every=1.0)
@@ -106,6 +117,7 @@ def test_inflow_develops_towards_the_parabola_in_a_long_conduit():
         ({"conduit_width": 1.5}, "conduit_width = 1.5"),
         ({"conduit_length": 12.0}, "conduit_length = 12.0"),
         ({"skew": 1.0}, "strait skew = 1.0"),
+        ({"spinup": -1.0}, "strait spinup = -1.0"),
     ],
 )
 def test_bad_overrides_name_the_key(overrides, words):
