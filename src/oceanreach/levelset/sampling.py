@@ -123,6 +123,7 @@ class FlowSampler:
         self._grid_key = _grid_key(grid)
         self.samples = 0  # fresh samples of the flow
         self.shared = 0  # samples taken from an earlier solve in the same flow and grid
+        self.spacing = None  # of the time lattice (mode "lattice")
         if flow.steady:
             self.mode = "steady"
         elif flow.time_knots(0.0, 0.0) is not None:
@@ -137,7 +138,7 @@ class FlowSampler:
     def _sample(self, slot: int, t: float, key: object) -> None:
         grid, g = self.grid, GHOST
         ny, nx = grid.ny, grid.nx
-        shared = None if self.mode == "every-step" else (self._grid_key, key, getattr(self, "spacing", None))
+        shared = None if self.mode == "every-step" else (self._grid_key, key, self.spacing)
         entry = None if shared is None else _shared_get(self.flow, shared)
         if entry is not None:
             uu, vv, speed = entry
