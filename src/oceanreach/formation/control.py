@@ -17,7 +17,11 @@ Infeasibility (Remark 8): when no combination of points keeps every pair of vehi
 ``[d_min, d_max]`` (a narrow passage), the event is recorded with its time and place and, with
 ``fallback="relax"``, the bounds are widened by a quarter at a time until a combination exists
 (the bounds used are recorded: they are never broken silently); ``fallback="error"`` raises
-:class:`FormationInfeasible` instead.
+:class:`FormationInfeasible` instead. With ``regroup=True`` the leader's own front is searched
+first (the leader leaves its plan to keep the group, and re-plans).
+
+With ``along`` > 0 the search also checks the bounds, and scores the pattern, at sub-times
+inside each interval, on each candidate's optimal segment (:mod:`.tracks`).
 """
 
 from __future__ import annotations
@@ -31,6 +35,7 @@ import numpy as np
 from oceanreach.errors import InvalidInput, PlanningError
 from oceanreach.formation.scores import RegularPolygon
 from oceanreach.formation.search import search, search_centre, search_regular
+from oceanreach.formation.tracks import disc_tracks, field_tracks
 from oceanreach.grid import Grid
 from oceanreach.levelset.settings import Settings
 from oceanreach.levelset.solver import reach
@@ -64,6 +69,8 @@ class Optimisation:
     d_min: float
     d_max: float
     relaxed: bool
+    regrouped: bool = False  # the leader left its planned route to keep the group (Remark 8)
+    planned_leader: tuple = ()  # with ``regrouped``: where the leader's plan had it
     fronts: tuple = ()  # the discretised fronts searched, one (n, 2) array per follower
 
     def summary(self) -> dict:
@@ -72,7 +79,8 @@ class Optimisation:
                 "combinations": self.combinations, "feasible_combinations": self.feasible,
                 "search_wall_s": self.wall_s, "fronts_wall_s": self.fronts_wall_s,
                 "fronts_by_characteristics": self.exact_fronts, "d_min": self.d_min,
-                "d_max": self.d_max, "relaxed": self.relaxed}
+                "d_max": self.d_max, "relaxed": self.relaxed, "regrouped": self.regrouped,
+                **({"planned_leader": list(self.planned_leader)} if self.regrouped else {})}
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
@@ -162,7 +170,7 @@ class _Front:
         if disc is not None:
             self.exact = True
             self.disc = disc
-            self.points = self._off_land(_resample(disc.polygon, spacing, closed=True))
+            self.points = self._off_land(self._wet_rays(grid, _resample(disc.polygon, spacing, closed=True)))
             return
         if speed * (t1 - t0) < 4.0 * h:
             # too short an interval for the level set to resolve: the rays at t1, where they
@@ -175,7 +183,7 @@ class _Front:
             keep = np.array([grid.contains(px, py) and grid.is_water(px, py) for px, py in pts])
             for ob in obstacles:
                 keep &= ob.signed_distance(pts[:, 0], pts[:, 1], t1) > margin
-            self.points = self._off_land(pts[keep])
+            self.points = self._off_land(self._wet_rays(grid, pts[keep]))
             return
         self.exact = False
         radius = (speed + vmax) * (t1 - t0) + (settings.band_width + 4) * h
@@ -194,12 +202,29 @@ class _Front:
             pts = pts[inside]
         self.points = self._off_land(pts)
 
+    def _wet_rays(self, grid, pts: np.ndarray) -> np.ndarray:
+        # on an exact front a point between a ray stopped by a coast and a free one is reached
+        # by neither: its interpolated ray would cut the corner of the land
+        if grid.land is None or len(pts) == 0:
+            return pts
+        tr = disc_tracks(self.disc, pts, np.linspace(self.t0, self.t1, 33))
+        i = np.clip(((tr[..., 0] - grid.x[0]) / grid.dx).astype(np.int64), 0, grid.nx - 1)
+        j = np.clip(((tr[..., 1] - grid.y[0]) / grid.dy).astype(np.int64), 0, grid.ny - 1)
+        return pts[~grid.land[j, i].any(axis=1)]
+
     def _off_land(self, pts: np.ndarray) -> np.ndarray:
         # candidates on land the grid does not hold (keep_out would move them) are no candidates
         if self.keep_out is None or len(pts) == 0:
             return pts
         keep = np.array([np.array_equal(np.asarray(self.keep_out(p), dtype=float), p) for p in pts])
         return pts[keep]
+
+    def tracks(self, points, times) -> np.ndarray:
+        """Positions (n, S, 2) at ``times`` on the optimal segments ending at ``points``."""
+        out = (disc_tracks(self.disc, points, times) if self.exact
+               else field_tracks(self.result, points, self.t1, times))
+        out[:, np.asarray(times) >= self.t1] = np.asarray(points, dtype=float)[:, None]
+        return out
 
     def segment(self, z, name: str) -> Route:
         if self.exact:
@@ -232,7 +257,8 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
                    N: int | None = 3, times=None, score=None, d_min: float = 0.0,
                    d_max: float = np.inf, fallback: str = "relax", settings=None, obstacles=(),
                    spacing: float | None = None, samples_per_interval: int = 40,
-                   reference: str = "leader", progress=None, keep_out=None) -> FormationResult:
+                   reference: str = "leader", progress=None, keep_out=None, along: int = 0,
+                   regroup: bool = False, max_delay: float = 0.25) -> FormationResult:
     """Algorithm 1: the leader's time-optimal route, and followers that keep the pattern.
 
     Parameters
@@ -262,12 +288,36 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
         Called after each of the ``n`` optimisations (``k`` = 1 … n).
     keep_out : callable(p) -> p, optional
         Moves backtracked points off land the grid does not resolve (every route and segment).
+    along : int
+        Sub-times inside each interval (besides its end) at which the search also checks the
+        bounds and scores the pattern, on each candidate's optimal segment: a combination's
+        score is then the root mean square of γ over the interval's sub-times, not only its
+        value at the end (0, the default: at the optimisation times only, Eq. 17 as written).
+        With ``reference="centre"`` only the optimisation times are checked.
+    regroup : bool
+        (Off by default.) When no combination keeps the bounds (Remark 8), search the leader's own short-term
+        front too: the leader goes to the point that makes the bounds feasible at the least
+        score plus departure from its plan, re-plans its time-optimal route from there, and
+        the optimisations go on at the same interval (the mission may take longer). A regroup
+        may cost the leader at most one interval more than holding still, there are at most as
+        many regroups as planned optimisations, and the leader may arrive at most
+        ``max_delay`` × its optimal duration late (a group that cannot pass a narrow passage
+        together stops waiting). Only when that fails too does ``fallback`` apply.
     """
     wall0 = _time.perf_counter()
     settings = Settings() if settings is None else (Settings.preset(settings) if isinstance(settings, str)
                                                     else settings)
     if fallback not in ("relax", "error"):
         raise InvalidInput(f"fallback = {fallback!r}: choose 'relax' or 'error'")
+    if isinstance(along, bool) or not isinstance(along, int | np.integer) or along < 0:
+        raise InvalidInput(f"along = {along!r}: need a whole number of sub-times >= 0")
+    try:
+        max_delay = float(max_delay)
+    except (TypeError, ValueError):
+        raise InvalidInput(f"max_delay = {max_delay!r}: need a number >= 0") from None
+    if not (max_delay >= 0.0):
+        raise InvalidInput(f"max_delay = {max_delay!r}: need a number >= 0 (a fraction of the "
+                           "leader's optimal duration)")
     followers = [grid.check_point(f"followers[{k}]", p) for k, p in enumerate(followers)]
     if not followers:
         raise InvalidInput("followers: need at least one follower start point")
@@ -304,70 +354,136 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
                       settings=settings, obstacles=obstacles, name="centre", simulate=False,
                       keep_out=keep_out)
 
-        def finder(score, C, fronts, lo, hi, keep=None, tie=0.0, tol=2.0 * spacing):
+        def finder(score, C, fronts, lo, hi, keep=None, tie=0.0, tol=2.0 * spacing, **_):
+            # (the centre's search checks the optimisation times only)
             return search_centre(score, C, fronts, lo, hi, tol=tol, keep=keep, tie=tie)
+        along = 0
     else:
         leader = plan(flow, grid, start=leader_start, goal=leader_goal, speed=float(speeds[0]),
                       t0=t0, settings=settings, obstacles=obstacles, name="leader", simulate=False,
                       keep_out=keep_out)
-    T = _times(float(t0), leader.arrival_time, N, times)
+    T = list(_times(float(t0), leader.arrival_time, N, times))
+    interval = (T[-1] - float(t0)) / len(T)  # the optimisation interval kept after a regroup
+    regroup = regroup and reference == "leader"
+    n_planned, n_regroups = len(T), 0
+    planned = leader  # the leader's time-optimal route from its start
+    route_L, route_from, leader_parts = leader, float(t0), []  # the leader's plan in force
     where = [np.asarray(p, dtype=float) for p in followers]
     segments = [[] for _ in followers]
     optimisations, events = [], []
     t_prev = float(t0)
-    for k_opt, t_next in enumerate(T):
+    k_opt = 0
+    while k_opt < len(T):
+        t_next = float(T[k_opt])
         if progress is not None and k_opt:
             progress(k_opt, len(T))
         w0 = _time.perf_counter()
-        fronts = [_Front(flow, grid, tuple(where[k]), t_prev, float(t_next), float(speeds[k + 1]),
+        fronts = [_Front(flow, grid, tuple(where[k]), t_prev, t_next, float(speeds[k + 1]),
                          settings, obstacles, spacing, keep_out) for k in range(len(followers))]
+        sub = t_prev + (t_next - t_prev) * np.arange(1, along + 2) / (along + 1)
+        sub[-1] = t_next
+        tracks = [f.tracks(f.points, sub) for f in fronts] if along else None
         fronts_wall = _time.perf_counter() - w0
-        L = leader.position_at(float(t_next))
+        L = route_L.position_at(t_next)
+        L_track = route_L.position_at(sub)
         lo, hi, relaxed = d_min, d_max, False
         # ties: within the score's resolution on fronts sampled every `spacing`, keep the
         # formation's orientation (offsets from the leader) as it is
-        L_now = leader.position_at(t_prev)
+        L_now = route_L.position_at(t_prev)
         keep = np.array([w - L_now for w in where])
         size = float(np.mean(np.hypot(keep[:, 0], keep[:, 1])))
         tie = 0.5 * spacing / size if size > 0 else 0.0
 
-        def run(lo, hi, L=L, fronts=fronts, keep=keep, tie=tie):
-            return finder(score, L, [f.points for f in fronts], lo, hi, keep=keep, tie=tie)
+        def run(lo, hi, L=L, L_track=L_track, fronts=fronts, tracks=tracks, keep=keep, tie=tie):
+            return finder(score, L, [f.points for f in fronts], lo, hi, keep=keep, tie=tie,
+                          tracks=tracks, leader_track=L_track if tracks is not None else None)
 
         res = run(lo, hi)
+        leader_seg, regrouped = None, False
         if res.points is None:
-            events.append({"t": float(t_next), "leader": [float(L[0]), float(L[1])],
+            events.append({"t": t_next, "leader": [float(L[0]), float(L[1])],
                            "d_min": d_min, "d_max": d_max,
                            "candidates": list(res.candidates)})
-            if fallback == "error":
+            if regroup:
+                w1 = _time.perf_counter()
+                lead = _Front(flow, grid, tuple(L_now), t_prev, t_next, float(speeds[0]), settings,
+                              obstacles, spacing, keep_out)
+                got = _regroup(run, lead, sub if along else None, L, d_min, d_max,
+                               float(speeds[0]) * (t_next - t_prev))
+                if got is not None:
+                    z, res_z = got
+                    seg = lead.segment(z, name="leader")
+                    z = tuple(map(float, seg.xy[-1]))
+                    new = plan(flow, grid, start=z, goal=leader_goal, speed=float(speeds[0]),
+                               t0=t_next, settings=settings, obstacles=obstacles, name="leader",
+                               simulate=False, keep_out=keep_out)
+                    # what the leader gained on its goal over the interval (the interval itself
+                    # on its plan; 0 had it stood still). A regroup may cost the leader at most
+                    # one more interval, the mission may grow by at most max_delay of the
+                    # leader's optimal duration, and there are at most as many regroups as
+                    # planned optimisations: a group cannot wait in front of a passage for ever
+                    gain = (route_L.arrival_time - t_prev) - (new.arrival_time - t_next)
+                    events[-1]["leader_gain"] = float(gain)
+                    late = new.arrival_time - planned.arrival_time
+                    if (gain > -interval and n_regroups < n_planned
+                            and late <= max_delay * (planned.arrival_time - float(t0))):
+                        n_regroups += 1
+                        res, leader_seg, new_route, regrouped = res_z, seg, new, True
+                        events[-1].update({"regrouped": True, "leader_moved_to": list(z)})
+                fronts_wall += _time.perf_counter() - w1
+            if res.points is None and fallback == "error":
                 raise FormationInfeasible(
                     f"at t = {t_next:g} (leader at ({L[0]:g}, {L[1]:g})) no reachable points keep "
                     f"every pair of vehicles within [{d_min:g}, {d_max:g}] (candidates per follower "
                     f"{list(res.candidates)}); widen the bounds, slow a follower, or use "
                     "fallback='relax'")
-            for _ in range(40):
-                lo, hi, relaxed = lo * 0.8, hi * 1.25, True
-                res = run(lo, hi)
-                if res.points is not None:
-                    break
             if res.points is None:
-                lo, hi = 0.0, np.inf
-                res = run(lo, hi)
-            if res.points is None:
-                raise FormationInfeasible(f"at t = {t_next:g} a follower's front is empty")
-            events[-1].update({"relaxed_d_min": lo, "relaxed_d_max": hi})
+                for _ in range(40):
+                    lo, hi, relaxed = lo * 0.8, hi * 1.25, True
+                    res = run(lo, hi)
+                    if res.points is not None:
+                        break
+                if res.points is None:
+                    lo, hi = 0.0, np.inf
+                    res = run(lo, hi)
+                if res.points is None:
+                    raise FormationInfeasible(f"at t = {t_next:g} a follower's front is empty")
+                events[-1].update({"relaxed_d_min": lo, "relaxed_d_max": hi})
         for k, f in enumerate(fronts):
             seg = f.segment(res.points[k], name=f"follower-{k + 1}")
             if obstacles:  # every segment is checked against every obstacle (loudly)
                 seg = replace(seg, clearances=check_clearance(seg, obstacles, grid))
             segments[k].append(seg)
             where[k] = np.asarray(seg.xy[-1], dtype=float)
+        if leader_seg is not None:
+            # the leader keeps the group: its segment to the chosen point, then a new
+            # time-optimal route from there; the optimisations go on at the same interval
+            if obstacles:
+                leader_seg = replace(leader_seg, clearances=check_clearance(leader_seg, obstacles, grid))
+            if t_prev > route_from:
+                leader_parts.append(_cut(route_L, route_from, t_prev))
+            leader_parts.append(leader_seg)
+            route_L, route_from = new_route, t_next
+            T = T[:k_opt + 1] + _relaid(t_next, route_L.arrival_time, interval)
+        P_lead = route_L.position_at(t_next) if leader_seg is None else np.asarray(leader_seg.xy[-1])
         optimisations.append(Optimisation(
-            t=float(t_next), leader=(float(L[0]), float(L[1])), points=res.points, score=res.score,
-            candidates=res.candidates, combinations=res.combinations, feasible=res.feasible,
-            wall_s=res.wall_s, fronts_wall_s=fronts_wall, exact_fronts=sum(f.exact for f in fronts),
-            d_min=lo, d_max=hi, relaxed=relaxed, fronts=tuple(f.points for f in fronts)))
-        t_prev = float(t_next)
+            t=t_next, leader=(float(P_lead[0]), float(P_lead[1])), points=res.points,
+            score=res.score, candidates=res.candidates, combinations=res.combinations,
+            feasible=res.feasible, wall_s=res.wall_s, fronts_wall_s=fronts_wall,
+            exact_fronts=sum(f.exact for f in fronts), d_min=lo, d_max=hi, relaxed=relaxed,
+            regrouped=regrouped, planned_leader=(float(L[0]), float(L[1])) if regrouped else (),
+            fronts=tuple(f.points for f in fronts)))
+        t_prev = t_next
+        k_opt += 1
+    if leader_parts:
+        leader_parts.append(_cut(route_L, route_from, route_L.arrival_time))
+        joined = _join(leader_parts, leader_start, float(speeds[0]), "leader", float(t0))
+        joined = replace(joined, goal=planned.goal, info={**planned.info, "segments": leader_parts,
+                                                          "planned": planned})
+        if obstacles:
+            joined = replace(joined, clearances=check_clearance(joined, obstacles, grid))
+        leader = joined
+    T = np.asarray(T)
     routes = [_join(segs, followers[k], float(speeds[k + 1]), f"follower-{k + 1}", float(t0))
               for k, segs in enumerate(segments)]
     if reference == "centre":
@@ -388,6 +504,50 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
     return FormationResult(leader=leader, followers=routes, optimisations=optimisations, score=score,
                            t=ts, gamma=gamma, sides=sides, events=events,
                            wall_s=_time.perf_counter() - wall0)
+
+
+def _regroup(run, lead: _Front, sub, L, d_min: float, d_max: float, reach: float):
+    """Remark 8, when the followers cannot keep the pattern with the leader where its plan has
+    it: the leader's own short-term front is searched too. Every point of it is tried as the
+    leader's; the one kept minimises ``γ + |z − L| / reach`` (the pattern's score plus how far
+    the leader strays from its plan, against the distance it can go through the water in the
+    interval). Returns (z, search result) or None when no point of the
+    leader's front makes the bounds feasible either."""
+    pts = lead.points
+    if len(pts) == 0:
+        return None
+    tr = lead.tracks(pts, sub) if sub is not None else None
+    scale = max(reach, 1e-300)
+    cost = np.hypot(pts[:, 0] - L[0], pts[:, 1] - L[1]) / scale
+    best, best_z = np.inf, None
+    for j in np.argsort(cost):
+        if cost[j] >= best:  # the score is >= 0: no later point can do better
+            break
+        res = run(d_min, d_max, L=pts[j], L_track=tr[j] if tr is not None else None, tie=0.0)
+        if res.points is not None and res.score + cost[j] < best:
+            best, best_z = res.score + cost[j], j
+    if best_z is None:
+        return None
+    z = pts[best_z]
+    return z, run(d_min, d_max, L=z, L_track=tr[best_z] if tr is not None else None)
+
+
+def _relaid(t_from: float, t_arrival: float, interval: float) -> list:
+    """The optimisation times after a regroup at ``t_from``: equal intervals, none longer than
+    ``interval``, up to the leader's new arrival."""
+    n = max(1, int(np.ceil((t_arrival - t_from) / interval - 1e-6)))
+    return list(t_from + (t_arrival - t_from) * np.arange(1, n + 1) / n)
+
+
+def _cut(route: Route, ta: float, tb: float) -> Route:
+    """The part of ``route`` between times ``ta`` and ``tb`` (end points interpolated)."""
+    inner = (route.t > ta) & (route.t < tb)
+    t = np.concatenate([[ta], route.t[inner], [tb]])
+    xy = route.position_at(t)
+    j = np.clip(np.searchsorted(route.t, t, side="right") - 1, 0, route.t.size - 1)
+    return Route(t=t, xy=xy, heading=route.heading[j], speed=route.speed, start=tuple(xy[0]),
+                 goal=tuple(xy[-1]), t0=ta, arrival_time=tb, name=route.name,
+                 clearances=route.clearances)
 
 
 def _join(segments, start, speed, name, t0) -> Route:

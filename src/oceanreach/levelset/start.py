@@ -94,6 +94,29 @@ class StartFront:
             tb = np.where(left, tb, tm)
         return (0.5 * (ta + tb)).reshape(np.shape(x))
 
+    def track_until(self, point, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The ray that reaches ``point`` at time ``t`` (``t0 < t <= t0 + tau``: a point the
+        start front already holds), cut there: times, positions and headings from the start.
+        The front at ``t`` is interpolated linearly between the rays' stored times."""
+        tn = self.times
+        j = int(np.clip(np.searchsorted(tn, t, side="left"), 1, tn.size - 1))
+        f = (t - tn[j - 1]) / (tn[j] - tn[j - 1])
+        poly = (1.0 - f) * self.xs[j - 1] + f * self.xs[j]
+        M = poly.shape[0]
+        e = np.roll(poly, -1, axis=0) - poly
+        ee = np.einsum("ij,ij->i", e, e)
+        w = np.clip(np.einsum("ij,ij->i", np.asarray(point) - poly, e) / np.where(ee > 0, ee, 1.0), 0, 1)
+        k = int(np.argmin(np.hypot(*(poly + w[:, None] * e - np.asarray(point)).T)))
+        wk, k1 = w[k], (k + 1) % M
+        xy = (1 - wk) * self.xs[:j, k] + wk * self.xs[:j, k1]
+        xy[0] = self.start
+        p = (1 - wk) * self.ps[:j + 1, k] + wk * self.ps[:j + 1, k1]
+        p_end = (1.0 - f) * p[j - 1] + f * p[j]
+        times = np.append(tn[:j], t)
+        xy = np.vstack([xy, np.asarray(point, dtype=float)[None]])
+        heading = np.arctan2(np.append(p[:j, 1], p_end[1]), np.append(p[:j, 0], p_end[0]))
+        return times, xy, heading
+
     def track(self, point) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The ray ending nearest ``point`` (interpolated between neighbouring rays): times,
         positions (n+1, 2) and headings (n+1,) from the start to the front."""

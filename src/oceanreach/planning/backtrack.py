@@ -297,6 +297,15 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
             return fallback
         return np.array([ax, ay]) / n
 
+    if arrival_time <= t_disc:
+        # a goal the exact start front already holds: the ray that reaches it
+        t_arr, xy, heading = disc.track_until(goal, float(arrival_time))
+        if grid.land is not None:
+            xy = np.array([xy[0], *(_into_water(grid, q) for q in xy[1:-1]), xy[-1]])
+        if keep_out is not None:
+            xy = kept_out(xy, keep_out, 1, len(xy) - 1)
+        return Route(t=t_arr, xy=xy, heading=heading, speed=F, start=tuple(result.start),
+                     goal=tuple(goal), t0=result.t0, arrival_time=float(arrival_time), name=name)
     first, unique = _ridge_branch(result, field, goal, float(arrival_time))
     p = np.array(goal, dtype=float)
     t = float(arrival_time)
@@ -353,6 +362,8 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
     ray_t, ray_xy, ray_heading = disc.track(ps[-1])
     n_ray = ray_t.size - 1
     ray_t, ray_xy, ray_heading = ray_t[:-1], ray_xy[:-1], ray_heading[:-1]
+    if grid.land is not None:  # a ray may cut the corner of a land cell next to the start
+        ray_xy = np.array([ray_xy[0], *(_into_water(grid, q) for q in ray_xy[1:])]).reshape(-1, 2)
     if keep_out is not None:  # the start itself stays where it is
         ray_xy = kept_out(ray_xy, keep_out, 1, len(ray_xy))
     t_arr = np.concatenate([ray_t, np.array(ts[::-1])])

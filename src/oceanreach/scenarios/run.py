@@ -234,6 +234,7 @@ def _formation(problem: Problem, f: S.Formation, settings, report, keep_out=None
         followers=starts, speed=speed, t0=f.leader.release, N=f.N, times=f.times, score=score,
         d_min=f.d_min, d_max=np.inf if f.d_max is None else f.d_max, fallback=f.fallback,
         settings=settings, obstacles=problem.obstacles, reference=f.reference, keep_out=keep_out,
+        along=f.along, regroup=f.regroup, max_delay=f.max_delay,
         progress=report.count(f"formation {f.name}: {1 + len(f.followers)} vehicles, pattern optimisations"))
     names = [f.leader.name] + [m.name for m in f.followers]
     routes = [replace(r, name=f"{f.name}/{n}") for r, n in zip(group.routes, names, strict=True)]

@@ -335,6 +335,9 @@ class Formation(Section):
     d_max: Annotated[Length, Field(gt=0)] | None = None
     fallback: Literal["relax", "error"] = "relax"
     reference: Literal["leader", "centre"] = "leader"
+    along: Annotated[int, Field(ge=0)] = 0  # sub-times per interval where bounds and γ are checked
+    regroup: Flag = False  # the leader's front is searched too when the followers cannot keep up
+    max_delay: Annotated[float, Field(ge=0)] = 0.25  # regroups' delay, a fraction of the leader's time
     baseline: Flag = False  # also run the local predictor-corrector scheme (Appendix B)
 
     @model_validator(mode="after")

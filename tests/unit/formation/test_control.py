@@ -17,7 +17,7 @@ FOLLOWERS = [(0.25, 0.2), (0.225, 0.2 + SIDE * np.sqrt(3) / 2)]  # an equilatera
 def uniform():
     flow = orc.flows.Uniform(u=3.0, v=1.0)
     return plan_formation(flow, GRID, leader_start=LEADER, leader_goal=(0.8, 0.8),
-                          followers=FOLLOWERS, speed=20.0, N=4, d_max=0.15)
+                          followers=FOLLOWERS, speed=20.0, N=4, d_max=0.15, along=0)
 
 
 def test_in_a_uniform_current_the_formation_translates_rigidly(uniform):
@@ -128,22 +128,27 @@ def test_centre_of_mass_reference():
 
 def test_a_narrow_passage_is_detected():
     """Remark 8: land everywhere between x = 0.35 and 0.65 but a channel 0.04 wide. With every
-    pair of vehicles 0.05 to 0.09 apart, three vehicles cannot be in the channel together: when
-    the leader is in its middle the two followers would have to be within 0.09 of it along a
-    0.04-wide strip, hence both behind it or both ahead (then closer than 0.05 to each other)
-    or on either side (then more than 0.09 apart)."""
+    pair of vehicles 0.06 to 0.085 apart, three vehicles cannot be in the channel together:
+    ordered along it, neighbours are at least sqrt(0.06² − 0.04²) apart along it, so the outer
+    two are at least 0.089 apart. Neither the followers nor the leader (regrouping) can keep the
+    bounds there: the event is detected, and relaxed."""
     grid = GRID.with_land(lambda X, Y: (X > 0.35) & (X < 0.65) & (np.abs(Y - 0.5) > 0.02))
     still = orc.flows.Uniform(u=0.0, v=0.0)
     kw = dict(leader_start=(0.2, 0.5), leader_goal=(0.8, 0.5),
-              followers=[(0.17, 0.5 - 0.025), (0.17, 0.5 + 0.025)], speed=1.0, N=10,
-              d_min=0.05, d_max=0.09)
+              followers=[(0.14, 0.5 - 0.03), (0.14, 0.5 + 0.03)], speed=1.0, N=10,
+              d_min=0.06, d_max=0.085)
     with pytest.raises(FormationInfeasible, match=r"no reachable points keep every pair of vehicles "
-                                                  r"within \[0.05, 0.09\]"):
+                                                  r"within \[0.06, 0.085\]"):
         plan_formation(still, grid, fallback="error", **kw)
-    g = plan_formation(still, grid, **kw)
-    inside = [e for e in g.events if 0.35 < e["leader"][0] < 0.65]
-    assert inside and all(e["relaxed_d_max"] > 0.09 or e["relaxed_d_min"] < 0.05 for e in g.events)
-    assert all(o.relaxed for o in g.optimisations if 0.4 < o.leader[0] < 0.6)
+    g = plan_formation(still, grid, along=8, regroup=True, **kw)
+    # (the leader may regroup the others at the channel's mouth; once well inside, with the
+    # followers behind it, nothing keeps the bounds)
+    inside = [o for o in g.optimisations if 0.45 < o.leader[0] < 0.6]
+    assert inside and all(o.relaxed for o in inside)
+    for o in g.optimisations:
+        P = np.vstack([o.leader, o.points])
+        d = [np.hypot(*(P[a] - P[b])) for a in range(3) for b in range(a + 1, 3)]
+        assert o.relaxed or (0.06 - 1e-12 <= min(d) and max(d) <= 0.085 + 1e-12)
     for r in g.routes:  # the group still goes through, in water
         assert all(grid.is_water(x, y) for x, y in r.xy)
 
@@ -160,3 +165,50 @@ def test_obstacles_apply_to_every_front():
         (c,) = r.clearances
         assert c.distance > 0.0
     assert min(np.min(disc.signed_distance(r.xy[:, 0], r.xy[:, 1], 0.0)) for r in g.routes) > 0.0
+
+
+def test_candidate_tracks_follow_the_backtracked_segments():
+    """The positions the search scores inside an interval are those of the segments the
+    followers then fly: on a level-set front (a uniform current, the front meeting the domain's
+    edge) and on an exact one (still water, the rays). Measured: within 0.10 cells."""
+    from oceanreach.formation.control import _Front
+    from oceanreach.levelset.settings import Settings
+
+    for flow, y, exact in ((orc.flows.Uniform(u=3.0, v=1.0), (0.25, 0.2), False),
+                           (orc.flows.Uniform(u=0.0, v=0.0), (0.5, 0.5), True)):
+        f = _Front(flow, GRID, y, 0.0, 0.0093, 20.0, Settings(), (), 0.25 * H)
+        assert f.exact == exact
+        sub = 0.0093 * np.arange(1, 10) / 9
+        tracks = f.tracks(f.points, sub)
+        np.testing.assert_array_equal(tracks[:, -1], f.points)
+        for j in range(0, len(f.points), 11):
+            seg = f.segment(f.points[j], "follower")
+            assert np.max(np.hypot(*(seg.position_at(sub) - tracks[j]).T)) < 0.15 * H
+
+
+def test_followers_that_cannot_keep_up_are_waited_for():
+    """Followers at 65 % of the leader's speed in still water: at the leader's planned points no
+    combination is within d_max, so the leader regroups (its own front is searched) and the
+    bounds hold at every optimisation and along the mission; the leader arrives later than its
+    time-optimal arrival (measured: 1.42 times later), by at most max_delay. Without regrouping
+    the bounds must be relaxed, and with the default max_delay = 0.25 too."""
+    still = orc.flows.Uniform(u=0.0, v=0.0)
+    kw = dict(leader_start=LEADER, leader_goal=(0.5, 0.2), followers=FOLLOWERS,
+              speed=(20.0, 13.0, 13.0), N=6, d_max=0.08)
+    g = plan_formation(still, GRID, along=8, regroup=True, max_delay=1.5, **kw)
+    planned = g.leader.info["planned"]
+    assert any(o.regrouped for o in g.optimisations) and not any(o.relaxed for o in g.optimisations)
+    assert planned.arrival_time < g.leader.arrival_time <= 2.5 * planned.arrival_time
+    np.testing.assert_allclose(g.leader.xy[-1], (0.5, 0.2), atol=1e-12)
+    assert np.all(np.diff(g.leader.t) > 0) and g.leader.t[0] == 0.0
+    # the search keeps d_max at 9 sub-times per interval (measured: sides ≤ 0.07999 throughout)
+    assert g.sides.max() <= 0.08 * 1.01
+    for o in g.optimisations:
+        P = np.vstack([o.leader, o.points])
+        assert max(np.hypot(*(P[a] - P[b])) for a in range(3) for b in range(a + 1, 3)) <= 0.08 + 1e-12
+    blind = plan_formation(still, GRID, along=8, **kw)
+    assert any(o.relaxed for o in blind.optimisations)
+    assert blind.leader.arrival_time == planned.arrival_time
+    capped = plan_formation(still, GRID, along=8, regroup=True, **kw)
+    assert any(o.relaxed for o in capped.optimisations)
+    assert capped.leader.arrival_time <= 1.25 * planned.arrival_time

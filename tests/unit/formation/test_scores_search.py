@@ -123,3 +123,59 @@ def test_compiled_search_is_the_same(nf):
             np.testing.assert_array_equal(a.points, b.points)
             assert a.score == b.score and a.candidates == b.candidates
             assert b.feasible <= a.feasible  # branch and bound scores fewer
+
+
+def brute_along(score, L_track, tracks, d_min, d_max):
+    # every combination, bounds at every sub-time, root mean square of the score over them
+    best, arg = np.inf, None
+    for combo in itertools.product(*[range(len(t)) for t in tracks]):
+        V = np.stack([L_track, *[t[c] for t, c in zip(tracks, combo, strict=True)]], axis=1)  # (S, m, 2)
+        d = np.hypot(*(V[:, :, None, :] - V[:, None, :, :]).transpose(3, 0, 1, 2))
+        iu = np.triu_indices(V.shape[1], 1)
+        if d[:, iu[0], iu[1]].min() < d_min or d[:, iu[0], iu[1]].max() > d_max:
+            continue
+        g = float(np.sqrt(np.mean(np.asarray(score(V)) ** 2)))
+        if g < best:
+            best, arg = g, np.array([t[c][-1] for t, c in zip(tracks, combo, strict=True)])
+    return best, arg
+
+
+@pytest.mark.parametrize("nf", [1, 2, 3])
+def test_search_along_the_interval_is_the_brute_force_optimum(nf):
+    """With candidate tracks (positions at S sub-times), both searches return the combination
+    whose bounds hold at every sub-time and whose root-mean-square score is least."""
+    from oceanreach.formation.search import search_regular
+
+    score = RegularPolygon(1.0, 0.5)
+    S = 4
+    L_track = np.cumsum(RNG.uniform(-0.2, 0.2, (S, 2)), axis=0)
+    tracks = [L_track + np.cumsum(RNG.uniform(-0.3, 0.3, (int(RNG.integers(5, 10)), S, 2)), axis=1)
+              for _ in range(nf)]
+    fronts = [t[:, -1] for t in tracks]
+    for d_min, d_max in ((0.0, np.inf), (0.1, 1.0)):
+        want, arg = brute_along(score, L_track, tracks, d_min, d_max)
+        for finder in (search, search_regular):
+            res = finder(score, L_track[-1], fronts, d_min, d_max, tracks=tracks, leader_track=L_track)
+            if arg is None:
+                assert res.points is None
+                continue
+            assert res.score == pytest.approx(want, abs=1e-14)
+            np.testing.assert_array_equal(res.points, arg)
+
+
+def test_a_bound_broken_inside_the_interval_excludes_a_candidate():
+    """Two candidates end at the same point; one gets there from more than d_max away from the
+    leader: only the other is feasible along the interval (both are at the end alone)."""
+    from oceanreach.formation.search import search_regular
+
+    score = RegularPolygon()
+    L_track = np.array([[0.0, 0.0], [0.5, 0.0], [1.0, 0.0]])
+    near = np.array([[0.0, 1.0], [0.5, 1.0], [1.0, 1.0]])
+    far = np.array([[0.0, 3.0], [0.5, 3.0], [1.0, 1.0]])
+    ok = np.array([[0.5, 0.8], [1.0, 0.8], [1.5, 0.8]])
+    for finder in (search, search_regular):
+        end_only = finder(score, L_track[-1], [np.array([far[-1], ok[-1]]), near[-1:]], 0.0, 1.5)
+        assert end_only.points is not None
+        res = finder(score, L_track[-1], [np.array([far[-1], ok[-1]]), near[-1:]], 0.0, 1.5,
+                     tracks=[np.array([far, ok]), near[None]], leader_track=L_track)
+        np.testing.assert_array_equal(res.points, [ok[-1], near[-1]])

@@ -95,3 +95,25 @@ def test_open_loop_miss_distance_is_small(route):
     preset, _grid, r = route
     print(f"[{preset}] open-loop miss distance {r.miss_distance:.3e}")
     assert r.miss_distance <= 1.5 * MEASURED[preset]["miss"]
+
+
+@pytest.mark.parametrize("cells", [0.5, 2.0, 5.0])
+def test_a_goal_inside_the_start_front(cells):
+    """A goal closer to the start than the exact start front's radius (a few cells) is reached
+    on the start front's rays: the exact arrival time and the straight route. Measured (in cells,
+    times as distances at F + |V|): arrival error 1.5e-5 at half a cell, 3e-7 at 2 and 5;
+    route off the exact segment by at most 2.3e-4; miss distance at most 1.4e-5."""
+    grid = orc.Grid(x=(0, 1), y=(0, 1), shape=(N, N))
+    h = 1.0 / N
+    goal = START + cells * h * np.array([0.6, 0.8])
+    route = orc.plan(orc.flows.Uniform(u=V[0], v=V[1]), grid, start=tuple(START), goal=tuple(goal),
+                     speed=F)
+    t_star = exact_T(goal - START)
+    assert route.info["reach"].disc.tau > t_star  # the goal is inside the start front
+    assert abs(route.arrival_time - t_star) * (F + np.hypot(*V)) < 3e-5 * h
+    assert np.all(np.diff(route.t) > 0) and route.t[-1] == route.arrival_time
+    np.testing.assert_allclose(route.xy[-1], goal, atol=1e-12)
+    heading = (goal - START - V * t_star) / (F * t_star)
+    exact = START + (V + F * heading) * (route.t - route.t0)[:, None]
+    assert np.max(np.hypot(*(route.xy - exact).T)) < 4e-4 * h
+    assert route.miss_distance < 3e-5 * h

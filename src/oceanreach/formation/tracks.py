@@ -1,0 +1,129 @@
+"""Where each candidate point of a follower's front is reached from, at earlier times.
+
+The pattern optimisation can check the formation along the whole interval, not only at its
+end: a candidate end point ``z`` of a short-term front is reached by one optimal segment, and
+the vehicle's positions on it at the interval's intermediate times are what the search then
+scores. These are the segments' positions for many candidates at once (vectorised), for
+scoring only; the chosen points' segments are backtracked in full afterwards.
+
+* On an exact front (the characteristics from the follower's position) a candidate's segment is
+  the ray ending there, interpolated between the two neighbouring rays — exact.
+* On a level-set front it is integrated backward from ``z`` with the heading ``∇T/|∇T|`` of
+  the arrival-time field (Eq. 8, Heun's scheme, half a cell per step) down to the start front's
+  time, then along the start front's rays.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from oceanreach.planning.backtrack import arrival_gradient
+
+__all__ = ["disc_tracks", "field_tracks"]
+
+
+def _nearest_edges(poly: np.ndarray, points: np.ndarray):
+    """For each point, the polygon edge (k, k+1) nearest it and the fraction along it."""
+    a = poly
+    e = np.roll(poly, -1, axis=0) - a
+    ee = np.einsum("ij,ij->i", e, e)
+    d = points[:, None, :] - a[None, :, :]  # (n, M, 2)
+    w = np.clip(np.einsum("nmi,mi->nm", d, e) / np.where(ee > 0, ee, 1.0), 0.0, 1.0)
+    gap = d - w[..., None] * e[None]
+    k = np.argmin(np.einsum("nmi,nmi->nm", gap, gap), axis=1)
+    return k, w[np.arange(points.shape[0]), k]
+
+
+def disc_tracks(disc, points, times) -> np.ndarray:
+    """Positions (n, S, 2) at ``times`` (within the disc's span) on the rays of ``disc`` that
+    end at ``points`` (n, 2) (as :meth:`StartFront.track`, for many points)."""
+    pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    times = np.asarray(times, dtype=float).ravel()
+    if pts.shape[0] == 0:
+        return np.zeros((0, times.size, 2))
+    M = disc.polygon.shape[0]
+    k, w = _nearest_edges(disc.polygon, pts)
+    k1 = (k + 1) % M
+    rays = (1.0 - w)[None, :, None] * disc.xs[:, k] + w[None, :, None] * disc.xs[:, k1]  # (nt, n, 2)
+    rays[0] = disc.start
+    tn = disc.times
+    j = np.clip(np.searchsorted(tn, times, side="right") - 1, 0, tn.size - 2)
+    f = np.clip((times - tn[j]) / (tn[j + 1] - tn[j]), 0.0, 1.0)
+    out = (1.0 - f)[:, None, None] * rays[j] + f[:, None, None] * rays[j + 1]  # (S, n, 2)
+    return np.ascontiguousarray(out.transpose(1, 0, 2))
+
+
+def _bilinear(grid, fields, x, y):
+    # cell-centred fields at many points, weighting the finite corners only (NaN where none)
+    fx = np.clip((x - grid.x[0]) / grid.dx - 0.5, 0.0, grid.nx - 1.0)
+    fy = np.clip((y - grid.y[0]) / grid.dy - 0.5, 0.0, grid.ny - 1.0)
+    i = np.minimum(fx.astype(np.int64), grid.nx - 2)
+    j = np.minimum(fy.astype(np.int64), grid.ny - 2)
+    tx, ty = fx - i, fy - j
+    w = ((1 - tx) * (1 - ty), tx * (1 - ty), (1 - tx) * ty, tx * ty)
+    corners = ((j, i), (j, i + 1), (j + 1, i), (j + 1, i + 1))
+    out = []
+    for f in fields:
+        num = np.zeros_like(x)
+        den = np.zeros_like(x)
+        for wk, (jj, ii) in zip(w, corners, strict=True):
+            v = f[jj, ii]
+            ok = np.isfinite(v)
+            num += np.where(ok, wk * np.where(ok, v, 0.0), 0.0)
+            den += np.where(ok, wk, 0.0)
+        out.append(np.where(den > 1e-12, num / np.where(den > 1e-12, den, 1.0), np.nan))
+    return out
+
+
+def field_tracks(result, points, t1: float, times) -> np.ndarray:
+    """Positions (n, S, 2) at ``times`` (ascending, ``t0 <= times <= t1``) on the optimal
+    segments of the solve ``result`` that end at ``points`` at ``t1``."""
+    pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    times = np.asarray(times, dtype=float).ravel()
+    n, S = pts.shape[0], times.size
+    out = np.zeros((n, S, 2))
+    if n == 0:
+        return out
+    grid, flow, F, disc = result.grid, result.flow, result.speed, result.disc
+    gx, gy = arrival_gradient(result)
+    gx = np.where(np.isfinite(gx), gx, 0.0)
+    gy = np.where(np.isfinite(gy), gy, 0.0)
+    t_disc = disc.t0 + disc.tau
+    vmax = flow.max_speed(result.t0, t1) or 0.0
+    step = 0.5 * min(grid.dx, grid.dy) / (F + vmax)
+    p = pts.copy()
+    n_prev = np.zeros_like(p)
+
+    def rhs(q, s):
+        ax, ay = _bilinear(grid, (gx, gy), q[:, 0], q[:, 1])
+        norm = np.hypot(ax, ay)
+        good = np.isfinite(norm) & (norm > 0)
+        nrm = np.where(good[:, None], np.stack([ax, ay], 1) / np.where(good, norm, 1.0)[:, None], n_prev)
+        qx = np.clip(q[:, 0], grid.x[0], grid.x[1])
+        qy = np.clip(q[:, 1], grid.y[0], grid.y[1])
+        u, v = flow.velocity(qx, qy, s)
+        vel = np.nan_to_num(np.stack([np.asarray(u, dtype=float), np.asarray(v, dtype=float)], 1))
+        return -(F * nrm + vel), nrm
+
+    # integrate from t1 down through the requested times that lie after the start front's time
+    stops = sorted({float(s) for s in times if s >= t_disc} | {t_disc}, reverse=True)
+    t = float(t1)
+    at = {}
+    for s_stop in stops:
+        while t > s_stop + 1e-9 * step:
+            h = min(step, t - s_stop)
+            k1, n_prev = rhs(p, t)
+            q = p + h * k1
+            k2, _ = rhs(q, t - h)
+            p = p + 0.5 * h * (k1 + k2)
+            np.clip(p[:, 0], grid.x[0], grid.x[1], out=p[:, 0])
+            np.clip(p[:, 1], grid.y[0], grid.y[1], out=p[:, 1])
+            t -= h
+        at[s_stop] = p.copy()
+    early = times < t_disc
+    for k, s in enumerate(times):
+        if not early[k]:
+            out[:, k] = pts if s >= t1 else at[float(s)]
+    if early.any():  # inside the start front: the rays ending where the segments meet it
+        out[:, early] = disc_tracks(disc, at[t_disc], times[early])
+    return out
