@@ -17,21 +17,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from oceanreach.levelset.start import nearest_edges
 from oceanreach.planning.backtrack import arrival_gradient
 
 __all__ = ["disc_tracks", "field_tracks"]
-
-
-def _nearest_edges(poly: np.ndarray, points: np.ndarray):
-    """For each point, the polygon edge (k, k+1) nearest it and the fraction along it."""
-    a = poly
-    e = np.roll(poly, -1, axis=0) - a
-    ee = np.einsum("ij,ij->i", e, e)
-    d = points[:, None, :] - a[None, :, :]  # (n, M, 2)
-    w = np.clip(np.einsum("nmi,mi->nm", d, e) / np.where(ee > 0, ee, 1.0), 0.0, 1.0)
-    gap = d - w[..., None] * e[None]
-    k = np.argmin(np.einsum("nmi,nmi->nm", gap, gap), axis=1)
-    return k, w[np.arange(points.shape[0]), k]
 
 
 def disc_tracks(disc, points, times) -> np.ndarray:
@@ -42,7 +31,7 @@ def disc_tracks(disc, points, times) -> np.ndarray:
     if pts.shape[0] == 0:
         return np.zeros((0, times.size, 2))
     M = disc.polygon.shape[0]
-    k, w = _nearest_edges(disc.polygon, pts)
+    k, w = nearest_edges(disc.polygon, pts)
     k1 = (k + 1) % M
     rays = (1.0 - w)[None, :, None] * disc.xs[:, k] + w[None, :, None] * disc.xs[:, k1]  # (nt, n, 2)
     rays[0] = disc.start

@@ -27,6 +27,18 @@ from oceanreach.levelset.kernels import FASTMATH
 __all__ = ["StartFront", "initial_phi", "signed_distance", "start_front"]
 
 
+def nearest_edges(poly: np.ndarray, points: np.ndarray):
+    """For each point, the polygon edge (k, k+1) nearest it and the fraction along it."""
+    a = poly
+    e = np.roll(poly, -1, axis=0) - a
+    ee = np.einsum("ij,ij->i", e, e)
+    d = points[:, None, :] - a[None, :, :]  # (n, M, 2)
+    w = np.clip(np.einsum("nmi,mi->nm", d, e) / np.where(ee > 0, ee, 1.0), 0.0, 1.0)
+    gap = d - w[..., None] * e[None]
+    k = np.argmin(np.einsum("nmi,nmi->nm", gap, gap), axis=1)
+    return k, w[np.arange(points.shape[0]), k]
+
+
 @dataclass(frozen=True, kw_only=True, eq=False)
 class StartFront:
     """The characteristics from the start over ``[t0, t0 + tau]``.
@@ -103,11 +115,9 @@ class StartFront:
         f = (t - tn[j - 1]) / (tn[j] - tn[j - 1])
         poly = (1.0 - f) * self.xs[j - 1] + f * self.xs[j]
         M = poly.shape[0]
-        e = np.roll(poly, -1, axis=0) - poly
-        ee = np.einsum("ij,ij->i", e, e)
-        w = np.clip(np.einsum("ij,ij->i", np.asarray(point) - poly, e) / np.where(ee > 0, ee, 1.0), 0, 1)
-        k = int(np.argmin(np.hypot(*(poly + w[:, None] * e - np.asarray(point)).T)))
-        wk, k1 = w[k], (k + 1) % M
+        k, wk = nearest_edges(poly, np.asarray(point, dtype=float).reshape(1, 2))
+        k, wk = int(k[0]), float(wk[0])
+        k1 = (k + 1) % M
         xy = (1 - wk) * self.xs[:j, k] + wk * self.xs[:j, k1]
         xy[0] = self.start
         p = (1 - wk) * self.ps[:j + 1, k] + wk * self.ps[:j + 1, k1]
