@@ -130,6 +130,17 @@ class Grid:
         j = int(np.clip(np.floor((y - self.y[0]) / self.dy), 0, self.ny - 1))
         return j, i
 
+    def dry(self, x, y) -> np.ndarray:
+        """For arrays of points: True where a point is in a land cell or outside the domain."""
+        x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+        i = np.floor((x - self.x[0]) / self.dx).astype(int)
+        j = np.floor((y - self.y[0]) / self.dy).astype(int)
+        out = (i < 0) | (i >= self.nx) | (j < 0) | (j >= self.ny)
+        if self.land is not None:
+            ok = ~out
+            out[ok] = self.land[j[ok], i[ok]]
+        return out
+
     def is_water(self, x: float, y: float) -> bool:
         """True when the point is in the domain and its cell is water."""
         if not self.contains(x, y):

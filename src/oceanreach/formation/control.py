@@ -208,9 +208,7 @@ class _Front:
         if grid.land is None or len(pts) == 0:
             return pts
         tr = disc_tracks(self.disc, pts, np.linspace(self.t0, self.t1, 33))
-        i = np.clip(((tr[..., 0] - grid.x[0]) / grid.dx).astype(np.int64), 0, grid.nx - 1)
-        j = np.clip(((tr[..., 1] - grid.y[0]) / grid.dy).astype(np.int64), 0, grid.ny - 1)
-        return pts[~grid.land[j, i].any(axis=1)]
+        return pts[~grid.dry(tr[..., 0], tr[..., 1]).any(axis=1)]
 
     def _off_land(self, pts: np.ndarray) -> np.ndarray:
         # candidates on land the grid does not hold (keep_out would move them) are no candidates
@@ -221,10 +219,9 @@ class _Front:
 
     def tracks(self, points, times) -> np.ndarray:
         """Positions (n, S, 2) at ``times`` on the optimal segments ending at ``points``."""
-        out = (disc_tracks(self.disc, points, times) if self.exact
-               else field_tracks(self.result, points, self.t1, times))
-        out[:, np.asarray(times) >= self.t1] = np.asarray(points, dtype=float)[:, None]
-        return out
+        if self.exact:
+            return disc_tracks(self.disc, points, times)
+        return field_tracks(self.result, points, self.t1, times)
 
     def segment(self, z, name: str) -> Route:
         if self.exact:
@@ -465,7 +462,7 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
             leader_parts.append(leader_seg)
             route_L, route_from = new_route, t_next
             T = T[:k_opt + 1] + _relaid(t_next, route_L.arrival_time, interval)
-        P_lead = route_L.position_at(t_next) if leader_seg is None else np.asarray(leader_seg.xy[-1])
+        P_lead = route_L.position_at(t_next)  # (after a regroup, the new route's start)
         optimisations.append(Optimisation(
             t=t_next, leader=(float(P_lead[0]), float(P_lead[1])), points=res.points,
             score=res.score, candidates=res.candidates, combinations=res.combinations,

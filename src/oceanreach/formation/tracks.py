@@ -25,7 +25,8 @@ __all__ = ["disc_tracks", "field_tracks"]
 
 def disc_tracks(disc, points, times) -> np.ndarray:
     """Positions (n, S, 2) at ``times`` (within the disc's span) on the rays of ``disc`` that
-    end at ``points`` (n, 2) (as :meth:`StartFront.track`, for many points)."""
+    end at ``points`` (n, 2), points of its front (as :meth:`StartFront.track`, for many
+    points)."""
     pts = np.asarray(points, dtype=float).reshape(-1, 2)
     times = np.asarray(times, dtype=float).ravel()
     if pts.shape[0] == 0:
@@ -39,6 +40,7 @@ def disc_tracks(disc, points, times) -> np.ndarray:
     j = np.clip(np.searchsorted(tn, times, side="right") - 1, 0, tn.size - 2)
     f = np.clip((times - tn[j]) / (tn[j + 1] - tn[j]), 0.0, 1.0)
     out = (1.0 - f)[:, None, None] * rays[j] + f[:, None, None] * rays[j + 1]  # (S, n, 2)
+    out[times >= tn[-1]] = pts  # on the front itself: the points (not their interpolation)
     return np.ascontiguousarray(out.transpose(1, 0, 2))
 
 

@@ -162,7 +162,7 @@ def _velocity_and_jacobian(flow: Flow, x: np.ndarray, t: float, delta: float, gr
     v = np.asarray(v, dtype=float).reshape(5, M)
     if not (np.isfinite(u).all() and np.isfinite(v).all()):
         if grid.land is not None:
-            dry = _on_land(grid, pts.reshape(2, -1).T).reshape(5, M)
+            dry = grid.dry(pts[0].ravel(), pts[1].ravel()).reshape(5, M)
             u = np.where(dry & ~np.isfinite(u), 0.0, u)
             v = np.where(dry & ~np.isfinite(v), 0.0, v)
         for name, comp in (("u", u), ("v", v)):
@@ -181,7 +181,7 @@ def _velocity_and_jacobian(flow: Flow, x: np.ndarray, t: float, delta: float, gr
         return np.stack([u[0], v[0]], 1), jac
     # next to land, one-sided differences on the water side (the coast is no gradient), for
     # the rays with a neighbour on land (the others keep the central differences)
-    wet = ~_on_land(grid, pts.reshape(2, -1).T).reshape(5, M)
+    wet = ~grid.dry(pts[0].ravel(), pts[1].ravel()).reshape(5, M)
     cols = np.nonzero(~wet[1:].all(axis=0))[0]
     if cols.size == 0:
         return np.stack([u[0], v[0]], 1), jac
@@ -199,16 +199,6 @@ def _velocity_and_jacobian(flow: Flow, x: np.ndarray, t: float, delta: float, gr
         jac[cols, axis, 0] = np.where(span > 0, (up - um) / safe, 0.0)
         jac[cols, axis, 1] = np.where(span > 0, (vp - vm) / safe, 0.0)
     return np.stack([u[0], v[0]], 1), jac
-
-
-def _on_land(grid: Grid, pts: np.ndarray) -> np.ndarray:
-    # True for points in land cells or outside the domain
-    i = np.floor((pts[:, 0] - grid.x[0]) / grid.dx).astype(int)
-    j = np.floor((pts[:, 1] - grid.y[0]) / grid.dy).astype(int)
-    out = (i < 0) | (i >= grid.nx) | (j < 0) | (j >= grid.ny)
-    ok = ~out
-    out[ok] = grid.land[j[ok], i[ok]]
-    return out
 
 
 def _rays(flow, start, t0, tau, speed, M, n, delta, grid):
