@@ -14,7 +14,8 @@ of an obstacle up to one cell larger.
 
 The solver only needs objects with ``kernel() -> (kind, params, vertices)``,
 ``state(t) -> (x, y, u, v)``, ``max_speed(t0, t1)``, ``signed_distance(x, y, t)`` and
-``shape.extent`` (:class:`oceanreach.obstacles.Obstacle`).
+``shape.extent``, and optionally ``speed_bound`` (a bound at all times, or None)
+(:class:`oceanreach.obstacles.Obstacle`).
 """
 
 from __future__ import annotations
@@ -81,28 +82,56 @@ def list_cells(kinds, params, vstart, vcount, verts, centres, vels, extents, inb
     ``depth`` are scratch."""
     g = K.GHOST
     NY, NX = inband.shape
+    m_obs = kinds.shape[0]
+    # obstacles whose discs of radius extent + margin are apart share no cell: no need then to
+    # look for the deepest of several
+    apart = True
+    for k in range(m_obs):
+        for q in range(k + 1, m_obs):
+            reach = extents[k] + extents[q] + 2.0 * margin + dx + dy
+            if (centres[k, 0] - centres[q, 0]) ** 2 + (centres[k, 1] - centres[q, 1]) ** 2 < reach * reach:
+                apart = False
     n = 0
-    for k in range(kinds.shape[0]):
+    for k in range(m_obs):
         cx = centres[k, 0]
         cy = centres[k, 1]
+        a = params[k, 0]
+        circle = kinds[k] == ELLIPSE and params[k, 1] == a
         r = extents[k] + margin
-        I0 = max(int(np.floor((cx - r - x0) / dx - 0.5)) + g, g)
-        I1 = min(int(np.ceil((cx + r - x0) / dx - 0.5)) + g + 1, NX - g)
         J0 = max(int(np.floor((cy - r - y0) / dy - 0.5)) + g, g)
         J1 = min(int(np.ceil((cy + r - y0) / dy - 0.5)) + g + 1, NY - g)
+        uk = vels[k, 0]
+        vk = vels[k, 1]
         for J in range(J0, J1):
             py = y0 + (J - g + 0.5) * dy - cy
+            # the row's cells within r of the centre (the region lies within its extent)
+            half = r * r - py * py
+            if half < 0.0:
+                continue
+            half = np.sqrt(half)
+            I0 = max(int(np.floor((cx - half - x0) / dx - 0.5)) + g, g)
+            I1 = min(int(np.ceil((cx + half - x0) / dx - 0.5)) + g + 1, NX - g)
             for I in range(I0, I1):
                 if band_only and not inband[J, I]:
                     continue
                 px = x0 + (I - g + 0.5) * dx - cx
-                if kinds[k] == ELLIPSE:
+                if circle:
+                    d = np.sqrt(px * px + py * py) - a
+                elif kinds[k] == ELLIPSE:
                     c = params[k, 2]
                     s = params[k, 3]
-                    d = _ellipse_distance(c * px + s * py, -s * px + c * py, params[k, 0], params[k, 1])
+                    d = _ellipse_distance(c * px + s * py, -s * px + c * py, a, params[k, 1])
                 else:
                     d = _polygon_distance(px, py, verts, vstart[k], vcount[k])
                 if d >= margin:
+                    continue
+                if apart:
+                    out_cells[n, 0] = J
+                    out_cells[n, 1] = I
+                    out_vel[n, 0] = uk
+                    out_vel[n, 1] = vk
+                    out_vel[n, 2] = margin - d
+                    n += 1
                     continue
                 m = slot[J, I]
                 if m < 0:
@@ -110,18 +139,35 @@ def list_cells(kinds, params, vstart, vcount, verts, centres, vels, extents, inb
                     depth[J, I] = d
                     out_cells[n, 0] = J
                     out_cells[n, 1] = I
-                    out_vel[n, 0] = vels[k, 0]
-                    out_vel[n, 1] = vels[k, 1]
+                    out_vel[n, 0] = uk
+                    out_vel[n, 1] = vk
                     out_vel[n, 2] = margin - d
                     n += 1
                 elif d < depth[J, I]:
                     depth[J, I] = d
-                    out_vel[m, 0] = vels[k, 0]
-                    out_vel[m, 1] = vels[k, 1]
+                    out_vel[m, 0] = uk
+                    out_vel[m, 1] = vk
                     out_vel[m, 2] = margin - d
-    for m in range(n):
-        slot[out_cells[m, 0], out_cells[m, 1]] = -1
+    if not apart:
+        for m in range(n):
+            slot[out_cells[m, 0], out_cells[m, 1]] = -1
     return n
+
+
+@_jit
+def list_step(kinds, params, vstart, vcount, verts, states, extents, inband, geom, margin, slot,
+              depth, mid_cells, mid_info, end_cells, end_info):
+    """The two lists of one step in one call: the band cells inside the obstacles at mid-step
+    (``states[0]``: rows ``(x, y, u, v)`` per obstacle) and every water cell inside them at
+    the step's end (``states[1]``); returns both counts (see :func:`list_cells`)."""
+    x0, y0, dx, dy = geom[0], geom[1], geom[2], geom[3]
+    n_mid = list_cells(kinds, params, vstart, vcount, verts, states[0, :, :2], states[0, :, 2:],
+                       extents, inband, x0, y0, dx, dy, margin, slot, depth, mid_cells, mid_info,
+                       True)
+    n_end = list_cells(kinds, params, vstart, vcount, verts, states[1, :, :2], states[1, :, 2:],
+                       extents, inband, x0, y0, dx, dy, margin, slot, depth, end_cells, end_info,
+                       False)
+    return n_mid, n_end
 
 
 @_jit
@@ -182,9 +228,9 @@ def carve(buffers, level, cells, info, inband, water, swept):
     """An obstacle that moves over cells the front reached long ago (off the band, where no
     kernel runs) makes them unreached: every buffer and ``level`` are raised to ``info[:, 2]``
     there. Cells off the band that change sign are marked, with their neighbours, in
-    ``swept``; returns True when there are any (the band must then be rebuilt around the new
-    piece of front)."""
-    changed = False
+    ``swept``. Returns 2 when there are any (the band must then be rebuilt around the new
+    piece of front), else 1 when ``level`` changed off the band, else 0."""
+    code = 0
     for m in range(cells.shape[0]):
         J = cells[m, 0]
         I = cells[m, 1]
@@ -192,7 +238,7 @@ def carve(buffers, level, cells, info, inband, water, swept):
             continue
         floor = info[m, 2]
         if buffers[0, J, I] <= 0.0:
-            changed = True
+            code = 2
             for dj in range(-1, 2):
                 for di in range(-1, 2):
                     swept[J + dj, I + di] = True
@@ -201,7 +247,8 @@ def carve(buffers, level, cells, info, inband, water, swept):
                 buffers[q, J, I] = floor
         if level[J, I] < floor:
             level[J, I] = floor
-    return changed
+            code = max(code, 1)
+    return code
 
 
 class ObstacleCells:
@@ -239,12 +286,38 @@ class ObstacleCells:
         self.empty = (np.zeros((0, 2), dtype=np.int64), np.zeros((0, 3)))
         self.centres = np.zeros((m, 2))
         self.vels = np.zeros((m, 2))
+        self.geom_array = np.array(self.geom, dtype=float)
+        # the two lists of a step (see step): filled again at every step
+        self._states = np.zeros((2, m, 4))
+        self._mid = (np.empty((self.cap, 2), dtype=np.int64), np.empty((self.cap, 3)))
+        self._end = (np.empty((self.cap, 2), dtype=np.int64), np.empty((self.cap, 3)))
+        # a speed bound that holds at all times, when every motion has one
+        bounds = [getattr(ob, "speed_bound", None) for ob in self.obstacles]
+        self._speed = max(bounds, default=0.0) if all(b is not None for b in bounds) else None
 
     def __len__(self) -> int:
         return len(self.obstacles)
 
     def max_speed(self, t0: float, t1: float) -> float:
+        if self._speed is not None:
+            return self._speed
         return max((ob.max_speed(t0, t1) for ob in self.obstacles), default=0.0)
+
+    def step(self, t_mid: float, t_end: float, inband: np.ndarray):
+        """``(cells, info)`` of the band cells inside obstacles at ``t_mid`` and of every water
+        cell inside them at ``t_end`` (see :meth:`at`), in one compiled pass. The arrays are
+        overwritten by the next call."""
+        if not self.obstacles:
+            return self.empty, self.empty
+        st = self._states
+        for k, ob in enumerate(self.obstacles):
+            st[0, k] = ob.state(t_mid)
+            st[1, k] = ob.state(t_end)
+        n_mid, n_end = list_step(self.kinds, self.params, self.vstart, self.vcount, self.verts, st,
+                                 self.extents, inband, self.geom_array, self.margin, self.slot,
+                                 self.depth, self._mid[0], self._mid[1], self._end[0], self._end[1])
+        return ((self._mid[0][:n_mid], self._mid[1][:n_mid]),
+                (self._end[0][:n_end], self._end[1][:n_end]))
 
     def at(self, t: float, inband: np.ndarray, band_only: bool = True) -> tuple[np.ndarray, np.ndarray]:
         """``(cells (n, 2), info (n, 3))`` of the band cells inside obstacles at ``t``: the

@@ -187,7 +187,7 @@ def reach(
         keep = any(not getattr(o, "steady", False) for o in obstacles)
     history = History((ny, nx)) if keep else None
     if history is not None:
-        history.record(t, level)
+        history.record(t, level, spans, full=True)
     dt = time_step(t)
     threads = nb.get_num_threads()
 
@@ -221,10 +221,10 @@ def reach(
                 break
             dt_next = time_step(t + dt)
             slots, weights = sampler.at(t + 0.5 * dt)
-            carried, carried_vel = packed.at(t + 0.5 * dt, inband)
-            # (off the band too: there the frozen stage raises φ, which carves the obstacle out of
-            # a region reached long ago)
-            frozen, frozen_info = packed.at(t + dt, inband, band_only=False)
+            # inside the obstacles: the band at mid-step (advection), every water cell at the
+            # step's end (off the band too: there the frozen stage raises φ, which carves the
+            # obstacle out of a region reached long ago)
+            (carried, carried_vel), (frozen, frozen_info) = packed.step(t + 0.5 * dt, t + dt, inband)
             cur, edge_min = advance(buffers, cur, level, spans, edges, uf, vf, sampler.stack_u,
                                     sampler.stack_v, slots, weights, arrival, goal_xy, goal_phi,
                                     goal_time, geom, t, dt, dt_next, F, kind, stage_a, stage_b,
@@ -233,11 +233,12 @@ def reach(
             t += dt
             dt = dt_next
             steps += 1
-            swept = False
+            carved = 0
             if packed:
-                swept = carve(buffers, level, frozen, frozen_info, inband, water, swept_mask)
+                carved = carve(buffers, level, frozen, frozen_info, inband, water, swept_mask)
+            swept = carved == 2
             if history is not None:
-                history.record(t, level)
+                history.record(t, level, spans, full=carved > 0)
             if progress is not None:
                 progress(t, steps)
             # rebuild the band before the front comes within a stencil of its edge (or when an

@@ -67,6 +67,12 @@ class Motion(ABC):
         """True when the obstacle never moves."""
         return False
 
+    @property
+    def speed_bound(self) -> float | None:
+        """A bound of ``|velocity|`` at all times, when there is one as tight as
+        :meth:`max_speed` over any interval (the solve then asks once); else None."""
+        return None
+
 
 class Fixed(Motion):
     """A stationary obstacle at ``position`` (default the origin: then a polygon's vertices
@@ -85,6 +91,10 @@ class Fixed(Motion):
         return np.zeros((*np.shape(t), 2))
 
     def max_speed(self, t0, t1):
+        return 0.0
+
+    @property
+    def speed_bound(self) -> float:
         return 0.0
 
     def state(self, t):
@@ -115,6 +125,10 @@ class ConstantVelocity(Motion):
         return np.broadcast_to(self.v, (*np.shape(t), 2)).copy()
 
     def max_speed(self, t0, t1):
+        return float(np.hypot(*self.v))
+
+    @property
+    def speed_bound(self) -> float:
         return float(np.hypot(*self.v))
 
     def state(self, t):
@@ -179,6 +193,10 @@ class Patrol(Motion):
         return self.speed * d / np.hypot(d[..., 0], d[..., 1])[..., None]
 
     def max_speed(self, t0, t1):
+        return self.speed
+
+    @property
+    def speed_bound(self) -> float:
         return self.speed
 
 

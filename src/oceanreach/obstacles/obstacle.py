@@ -73,6 +73,11 @@ class Obstacle:
     def max_speed(self, t0: float, t1: float) -> float:
         return self.motion.max_speed(t0, t1)
 
+    @property
+    def speed_bound(self) -> float | None:
+        """A bound of the speed at all times, or None (see :attr:`Motion.speed_bound`)."""
+        return self.motion.speed_bound
+
     def state(self, t: float) -> tuple[float, float, float, float]:
         """Position and velocity at one time, as plain floats ``(x, y, u, v)``."""
         return self.motion.state(t)

@@ -130,7 +130,8 @@ def test_square_moving_west_is_never_entered():
     X, Y = np.meshgrid(g.xc, g.yc)
     H = res.history
     assert len(H) > 50
-    for t, frame in zip(H.times[::5], H.frames[::5], strict=True):
+    for k in range(0, len(H), 5):
+        t, frame = H.times[k], H.frame(k)
         deep = square.signed_distance(X, Y, t) < -g.dx
         assert np.all(frame[deep] > 0.0)
     far = X < 0.75  # where the square is only once the front has passed
@@ -207,3 +208,38 @@ def test_kept_level_sets():
     np.testing.assert_allclose(phi[near], d[near], rtol=0, atol=0.1 * g.dx)
     with pytest.raises(orc.InvalidInput, match=r"Settings\.keep_levels = 'yes'"):
         orc.Settings(keep_levels="yes")
+
+
+@pytest.mark.parametrize("budget", [1.0e9, 6.0e5])
+def test_kept_steps_are_the_level_set_itself(monkeypatch, budget):
+    """The kept steps (band values on top of full snapshots) are, bit for bit, float32 copies
+    of the level set at every kept time, here while a square sweeps over reached cells (kept
+    whole) and the band is rebuilt; also when the budget thins the steps out."""
+    from oceanreach.levelset import history, solver
+    from oceanreach.levelset.kernels import GHOST
+
+    copies = {}
+
+    class Checked(history.History):
+        def __init__(self, shape):
+            super().__init__(shape, budget=budget)
+
+        def record(self, t, level, spans=None, full=False):
+            copies[float(t)] = level[GHOST:-GHOST, GHOST:-GHOST].astype(np.float32)
+            super().record(t, level, spans, full)
+
+    monkeypatch.setattr(solver, "History", Checked)
+    g = grid(101)
+    square = Obstacle(Polygon([(-0.1, -0.1), (0.1, -0.1), (0.1, 0.1), (-0.1, 0.1)]),
+                      ConstantVelocity((1.3, 0.5), (-0.5, 0.0)), "square")
+    res = orc.reach(STILL, g, start=(0.4, 0.5), speed=0.5, t_max=2.0, obstacles=[square])
+    H = res.history
+    assert res.stats["rebuilds"] > 5
+    assert (H.stride > 1) == (budget < 1e9) and len(H) > 20
+    kinds = {"full": 0, "band": 0}
+    for k, t in enumerate(H.times):
+        kinds["band" if H._kept[k][1] is not None else "full"] += 1
+        np.testing.assert_array_equal(H.frame(k), copies[t].astype(float))
+        # a block is the same cells of the frame
+        np.testing.assert_array_equal(H._block(k, slice(10, 17), slice(40, 45)), H.frame(k)[10:17, 40:45])
+    assert kinds["band"] > 2 * kinds["full"] > 0
