@@ -319,10 +319,26 @@ class Coastline:
 
     def keep_off(self, proj: LocalProjection | None = None, margin: float = 50.0):
         """A function ``p -> p`` (metres, shape (2,)) that moves a point inside land to the
-        nearest point of the coast, then ``margin`` metres further into the sea; points in the
-        sea are returned as they are. The backtracking of routes takes it (``keep_out``), so a
+        nearest point of the coast, then ``margin`` metres further into the sea (where another
+        coast lies across a narrower gap, to the nearest point ``margin`` metres off both);
+        points in the sea are returned as they are. The backtracking of routes takes it (``keep_out``), so a
         route stays off the polygons, not only off the grid's land cells."""
         P = self._in(proj)
+
+        def off(point, part, extras):
+            # the nearest point of the part's coast, then on by each of the extras in turn:
+            # the first in the sea (None if none is)
+            q = np.array(shapely.get_coordinates(shapely.shortest_line(point, part.exterior
+                                                                       if hasattr(part, "exterior")
+                                                                       else part.boundary))[-1])
+            d = q - np.array([point.x, point.y])
+            n = float(np.hypot(*d))
+            step = d / n if n > 0 else np.zeros(2)
+            for extra in extras:
+                out = q + extra * step
+                if not shapely.contains_xy(P.land, out[0], out[1]):
+                    return out
+            return None
 
         def keep_out(p):
             if not shapely.contains_xy(P.land, p[0], p[1]):
@@ -330,17 +346,15 @@ class Coastline:
             point = shapely.Point(p[0], p[1])
             k = P.tree.query(point, predicate="within")
             part = P.parts[k[0]] if len(k) else P.land
-            q = np.array(shapely.get_coordinates(shapely.shortest_line(point, part.exterior
-                                                                       if hasattr(part, "exterior")
-                                                                       else part.boundary))[-1])
-            d = q - np.asarray(p, dtype=float)
-            n = float(np.hypot(*d))
-            step = d / n if n > 0 else np.zeros(2)
-            for extra in (margin, 4 * margin, 16 * margin):
-                out = q + extra * step
-                if not shapely.contains_xy(P.land, out[0], out[1]):
-                    return out
-            return p
+            out = off(point, part, (margin, 4 * margin, 16 * margin))
+            if out is None and len(k):
+                # another coast across a gap narrower than these steps (two islets metres
+                # apart): off the land within 2 margins of this part, taken as one
+                grown = P.parts[P.tree.query(shapely.buffer(part, 2 * margin), predicate="intersects")]
+                merged = shapely.union_all(shapely.buffer(grown, margin))
+                piece = next((g for g in shapely.get_parts(merged) if g.contains(point)), merged)
+                out = off(point, piece, (0.0, margin, 4 * margin))
+            return p if out is None else out
 
         return keep_out
 

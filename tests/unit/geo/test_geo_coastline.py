@@ -192,6 +192,31 @@ def test_keep_off_moves_a_point_on_land_just_into_the_sea(cebu):
     assert np.array_equal(keep_off(sea), sea)
 
 
+def test_keep_off_between_two_coasts_closer_than_the_margin():
+    """Two square islands of side 2 km, 20 m apart: a point 100 m inside one, by the gap,
+    would be pushed across the gap onto the other; it goes instead to the nearest point 50 m
+    off both, taken as one: over the top or the bottom, 1000 + 50 m from where it was."""
+    region = GeoRegion(lon=(0.0, 1.0), lat=(0.0, 1.0), resolution=3000.0)
+    proj = region.projection
+    cx, cy = proj.forward(0.5, 0.5)
+    side, gap, m = 2000.0, 20.0, 50.0
+
+    def square(x0):
+        xs = np.array([x0, x0 + side, x0 + side, x0])
+        ys = cy + np.array([-side, -side, side, side]) / 2
+        return shapely.Polygon(np.column_stack(proj.inverse(xs, ys)))
+
+    coast = Coastline(land=shapely.MultiPolygon([square(cx - side - gap / 2), square(cx + gap / 2)]),
+                      region=region, resolution="h", bounds=(0.0, 0.0, 1.0, 1.0))
+    inland = np.array([cx - gap / 2 - 100.0, cy])
+    assert coast.on_land(*inland)
+    out = coast.keep_off(margin=m)(inland)
+    assert not coast.on_land(*out)
+    land = coast.projected()
+    assert shapely.distance(shapely.Point(*out), land) == pytest.approx(m, abs=0.5)
+    assert np.hypot(*(out - inland)) == pytest.approx(side / 2 + m, abs=2.0)
+
+
 def test_detour_around_an_islet_smaller_than_a_cell():
     """A straight stretch through a round islet of radius R becomes the half circle of radius
     R + margin around it: length 2 d - 2 (R + m) + π (R + m) for a stretch of length 2 d."""
