@@ -93,6 +93,21 @@ def _bilinear_row(rec, comps, j, wy, ix, fx, weight, out, masked):  # pragma: no
 
 
 @njit(cache=True)
+def _bilinear_point(rec, j, wy, i, wx, weight):  # pragma: no cover - compiled
+    # _bilinear_kernel's value at one point: weight × (u, v)
+    w00, w01 = (1.0 - wy) * (1.0 - wx), (1.0 - wy) * wx
+    w10, w11 = wy * (1.0 - wx), wy * wx
+    scale = weight
+    if rec.shape[0] == 3:
+        sea = (w00 * rec[2, j, i] + w01 * rec[2, j, i + 1]
+               + w10 * rec[2, j + 1, i] + w11 * rec[2, j + 1, i + 1])
+        scale = weight / sea if sea > 0.0 else np.nan
+    u = scale * (w00 * rec[0, j, i] + w01 * rec[0, j, i + 1] + w10 * rec[0, j + 1, i] + w11 * rec[0, j + 1, i + 1])
+    v = scale * (w00 * rec[1, j, i] + w01 * rec[1, j, i + 1] + w10 * rec[1, j + 1, i] + w11 * rec[1, j + 1, i + 1])
+    return u, v
+
+
+@njit(cache=True)
 def _locate_kernel(c, table, w, q, cell, frac):  # pragma: no cover - compiled
     # the cell i with c[i] <= q <= c[i+1] from the lattice table, and the fraction along it
     last = c.size - 2
@@ -130,6 +145,17 @@ class _Axis:
         f = np.empty(flat.size)
         _locate_kernel(c, self.table, self.w, flat, i, f)
         return i.reshape(np.shape(q)), f.reshape(np.shape(q))
+
+    def locate_one(self, q: float) -> tuple[int, float]:
+        """:meth:`locate` for one value."""
+        c = self.c
+        if self.table is None:
+            i = min(max(int(np.searchsorted(c, q, side="right")) - 1, 0), c.size - 2)
+        else:
+            i = int(self.table[min(max(int((q - c[0]) / self.w), 0), self.table.size - 1)])
+            if i < c.size - 2 and q >= c[i + 1]:
+                i += 1
+        return i, (q - c[i]) / (c[i + 1] - c[i])
 
 
 class GriddedFlow(Flow):
@@ -198,6 +224,7 @@ class GriddedFlow(Flow):
         self._xc, self._xi = self._space_coord(ds, x)
         self._yc, self._yi = self._space_coord(ds, y)
         self._xa, self._ya = _Axis(self._xc), _Axis(self._yc)
+        self._bounds = ((float(self._xc[0]), float(self._xc[-1])), (float(self._yc[0]), float(self._yc[-1])))
         self._tc, self._ti, self.time_origin = self._time_coord(ds, time, time in da_u.dims)
         self.steady = self._tc.size <= 1
         self._records: OrderedDict[int, np.ndarray] = OrderedDict()
@@ -326,7 +353,27 @@ class GriddedFlow(Flow):
         FlowError
             If a point is outside :attr:`extent` or ``t`` outside :meth:`time_span`.
         """
+        if np.size(x) == 1 and np.size(y) == 1 and np.ndim(x) <= 1 and np.ndim(y) <= 1:
+            u, v = self._at_point(float(np.ravel(x)[0]), float(np.ravel(y)[0]), t)
+            if np.ndim(x) == 0 and np.ndim(y) == 0:
+                return u, v
+            return np.array([u]), np.array([v])
         return self.sampler(x, y)(t)
+
+    def _at_point(self, x: float, y: float, t: float):
+        # velocity() at one point (the backtracking's many calls): the same arithmetic, without
+        # the arrays
+        (x0, x1), (y0, y1) = self._bounds
+        if not (x0 <= x <= x1 and y0 <= y <= y1):
+            self.sampler(np.array([x]), np.array([y]))  # raises the extent error
+        ix, fx = self._xa.locate_one(x)
+        iy, fy = self._ya.locate_one(y)
+        u = v = 0.0
+        for k, w in self._bracket(t):
+            du, dv = _bilinear_point(self._record(k), iy, fy, ix, fx, w)
+            u += du
+            v += dv
+        return np.float64(u), np.float64(v)
 
     def sampler(self, x, y, components: tuple[str, ...] = ("u", "v")):
         """The velocity at fixed points ``(x, y)`` as a function of time: ``at(t)`` returns the

@@ -18,6 +18,7 @@ backward in time (classical RK4), and after each step project the point back ont
 
 from __future__ import annotations
 
+import numba as nb
 import numpy as np
 
 from oceanreach.errors import BacktrackFailure
@@ -37,25 +38,35 @@ def _axis_gradient(T: np.ndarray, axis: int, h: float) -> np.ndarray:
     """Derivative of T along one axis: centred where smooth, one-sided towards the smaller
     (upwind) neighbour at kinks and next to unreached or land cells, and zero across a channel
     one cell wide (land on both sides: the front cannot have come from either)."""
-    Tm = np.full_like(T, np.nan)
-    Tp = np.full_like(T, np.nan)
-    if axis == 1:
-        Tm[:, 1:] = T[:, :-1]
-        Tp[:, :-1] = T[:, 1:]
-    else:
-        Tm[1:, :] = T[:-1, :]
-        Tp[:-1, :] = T[1:, :]
-    dm = (T - Tm) / h
-    dp = (Tp - T) / h
-    centred = 0.5 * (dm + dp)
-    with np.errstate(invalid="ignore"):
-        # a kink: the two one-sided slopes differ by more than half their size
-        kink = np.abs(dp - dm) > 0.5 * np.maximum(np.abs(dp), np.abs(dm))
-        upwind = np.where(Tm <= Tp, dm, dp)
-    g = np.where(kink, upwind, centred)
-    g = np.where(np.isnan(dp), dm, g)
-    g = np.where(np.isnan(dm), dp, g)
-    return np.where(np.isnan(Tm) & np.isnan(Tp) & np.isfinite(T), 0.0, g)
+    T = np.asarray(T, dtype=float)
+    out = np.empty_like(T)
+    _gradient_kernel(T if axis == 1 else T.T, float(h), out if axis == 1 else out.T)
+    return out
+
+
+@nb.njit(cache=True)
+def _gradient_kernel(T, h, out):  # pragma: no cover - compiled
+    # _axis_gradient along the last axis (rows of T), element by element
+    nan = np.nan
+    for a in range(T.shape[0]):
+        n = T.shape[1]
+        for b in range(n):
+            c = T[a, b]
+            tm = T[a, b - 1] if b > 0 else nan
+            tp = T[a, b + 1] if b < n - 1 else nan
+            dm = (c - tm) / h
+            dp = (tp - c) / h
+            if np.isnan(dp):
+                g = dm
+            elif np.isnan(dm):
+                g = dp
+            elif abs(dp - dm) > 0.5 * max(abs(dp), abs(dm)):  # a kink: one-sided, upwind
+                g = dm if tm <= tp else dp
+            else:
+                g = 0.5 * (dm + dp)
+            if np.isnan(tm) and np.isnan(tp) and np.isfinite(c):
+                g = 0.0
+            out[a, b] = g
 
 
 def arrival_gradient(result: ReachResult) -> tuple[np.ndarray, np.ndarray]:

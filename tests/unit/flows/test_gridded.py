@@ -316,3 +316,27 @@ def test_points_on_grid_rows_give_the_values_of_scattered_points(flow_of, compon
         assert a.shape == (17, 23)
         np.testing.assert_array_equal(a, b.reshape(17, 23))
     assert np.isnan(rows[0]).any() == (flow_of is land_flow)
+
+
+@pytest.mark.parametrize("flow_of", [lambda: GriddedFlow(make_ds()), land_flow])
+def test_one_point_gives_the_value_of_many(flow_of):
+    # one point (a scalar, or an array of one) takes its own path: the same values to the last
+    # bit as the same points in one array, NaN where all corners are land, and the same errors
+    flow = flow_of()
+    (x0, x1), (y0, y1) = flow.extent
+    rng = np.random.default_rng(7)
+    px = np.concatenate([[x0, x1, x0, x1], rng.uniform(x0, x1, 300)])
+    py = np.concatenate([[y0, y0, y1, y1], rng.uniform(y0, y1, 300)])
+    lo, hi = flow.time_span() if not flow.steady else (0.0, 1.0)
+    for t in (lo, hi, 0.3 * lo + 0.7 * hi):
+        many = flow.velocity(px, py, t)
+        for k in range(px.size):
+            one = flow.velocity(px[k], py[k], t)
+            arr = flow.velocity(px[k:k + 1], py[k:k + 1], t)
+            for c in range(2):
+                assert np.ndim(one[c]) == 0 and arr[c].shape == (1,)
+                np.testing.assert_array_equal([one[c]], [many[c][k]])
+                np.testing.assert_array_equal(arr[c], many[c][k:k + 1])
+    assert np.isnan(flow.velocity(px, py, lo)[0]).any() == (flow_of is land_flow)
+    with pytest.raises(FlowError, match=r"point \(x=.*\) is outside the flow's extent"):
+        flow.velocity(x1 + 1.0, y0, lo)
