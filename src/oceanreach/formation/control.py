@@ -44,6 +44,9 @@ from oceanreach.planning.backtrack import backtrack, kept_out
 from oceanreach.planning.plan import check_clearance, plan
 from oceanreach.planning.route import Route
 
+#: rounds of checking the search's pick on its segments before every candidate's is computed
+VERIFY = 8
+
 __all__ = ["FormationInfeasible", "FormationResult", "Optimisation", "plan_formation"]
 
 
@@ -290,6 +293,9 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
         bounds and scores the pattern, on each candidate's optimal segment: a combination's
         score is then the root mean square of γ over the interval's sub-times, not only its
         value at the end (0, the default: at the optimisation times only, Eq. 17 as written).
+        The candidates' positions come from vectorised tracks (:mod:`oceanreach.formation.tracks`);
+        the combination found is checked on its backtracked segments themselves and the search
+        repeated with their positions until the two agree to a quarter of a cell.
         With ``reference="centre"`` only the optimisation times are checked.
     regroup : bool
         (Off by default.) When no combination keeps the bounds (Remark 8), search the leader's own short-term
@@ -391,9 +397,39 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
         size = float(np.mean(np.hypot(keep[:, 0], keep[:, 1])))
         tie = 0.5 * spacing / size if size > 0 else 0.0
 
-        def run(lo, hi, L=L, L_track=L_track, fronts=fronts, tracks=tracks, keep=keep, tie=tie):
-            return finder(score, L, [f.points for f in fronts], lo, hi, keep=keep, tie=tie,
-                          tracks=tracks, leader_track=L_track if tracks is not None else None)
+        segs = {}  # (follower, candidate) -> its backtracked segment
+
+        def segment_of(k, z, fronts=fronts, segs=segs, tracks=tracks):
+            # the search returns the candidates' points (their tracks' last positions)
+            ends = fronts[k].points if tracks is None else tracks[k][:, -1]
+            i = int(np.flatnonzero((ends == z).all(axis=1))[0])
+            if (k, i) not in segs:
+                segs[(k, i)] = fronts[k].segment(z, name=f"follower-{k + 1}")
+            return i, segs[(k, i)]
+
+        def run(lo, hi, L=L, L_track=L_track, fronts=fronts, tracks=tracks, keep=keep, tie=tie,
+                sub=sub):
+            # with tracks, the chosen combination is checked on the segments themselves: the
+            # tracks of its candidates are replaced by their backtracked positions (the tracks
+            # follow the arrival field, which two optimal ways round an island can tell apart
+            # from the backtracking), and the search done again, until they agree to a quarter
+            # of a cell; after VERIFY rounds without agreement, the search is made again among
+            # the candidates whose segments are known
+            for _ in range(VERIFY):
+                res = finder(score, L, [f.points for f in fronts], lo, hi, keep=keep, tie=tie,
+                             tracks=tracks, leader_track=L_track if tracks is not None else None)
+                if tracks is None or res.points is None:
+                    return res
+                changed = False
+                for k in range(len(fronts)):
+                    i, seg = segment_of(k, res.points[k])
+                    changed |= _checked(tracks[k], i, seg, sub, 0.25 * h)
+                if not changed:
+                    return res
+            known = [sorted(i for (q, i) in segs if q == k) for k in range(len(fronts))]
+            return finder(score, L, [tracks[k][known[k], -1] for k in range(len(fronts))], lo, hi,
+                          keep=keep, tie=tie, tracks=[tracks[k][known[k]] for k in range(len(fronts))],
+                          leader_track=L_track)
 
         res = run(lo, hi)
         leader_seg, regrouped = None, False
@@ -410,6 +446,8 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
                 if got is not None:
                     z, res_z = got
                     seg = lead.segment(z, name="leader")
+                    if along:  # the pattern along the leader's own segment, not its track
+                        res_z = run(d_min, d_max, L=z, L_track=seg.position_at(sub), tie=0.0)
                     z = tuple(map(float, seg.xy[-1]))
                     new = plan(flow, grid, start=z, goal=leader_goal, speed=float(speeds[0]),
                                t0=t_next, settings=settings, obstacles=obstacles, name="leader",
@@ -422,7 +460,7 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
                     gain = (route_L.arrival_time - t_prev) - (new.arrival_time - t_next)
                     events[-1]["leader_gain"] = float(gain)
                     late = new.arrival_time - planned.arrival_time
-                    if (gain > -interval and n_regroups < n_planned
+                    if (res_z.points is not None and gain > -interval and n_regroups < n_planned
                             and late <= max_delay * (planned.arrival_time - float(t0))):
                         n_regroups += 1
                         res, leader_seg, new_route, regrouped = res_z, seg, new, True
@@ -446,8 +484,8 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
                 if res.points is None:
                     raise FormationInfeasible(f"at t = {t_next:g} a follower's front is empty")
                 events[-1].update({"relaxed_d_min": lo, "relaxed_d_max": hi})
-        for k, f in enumerate(fronts):
-            seg = f.segment(res.points[k], name=f"follower-{k + 1}")
+        for k in range(len(fronts)):
+            seg = segment_of(k, res.points[k])[1]
             if obstacles:  # every segment is checked against every obstacle (loudly)
                 seg = replace(seg, clearances=check_clearance(seg, obstacles, grid))
             segments[k].append(seg)
@@ -501,6 +539,17 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
     return FormationResult(leader=leader, followers=routes, optimisations=optimisations, score=score,
                            t=ts, gamma=gamma, sides=sides, events=events,
                            wall_s=_time.perf_counter() - wall0)
+
+
+def _checked(track: np.ndarray, i: int, seg: Route, sub: np.ndarray, tol: float) -> bool:
+    """Candidate ``i``'s track (``track[i]``, (S, 2), its last position the point itself) set
+    to its segment's positions at ``sub`` when they differ by more than ``tol``; True if so."""
+    true = seg.position_at(sub)
+    true[-1] = track[i, -1]
+    if np.max(np.hypot(*(true - track[i]).T)) > tol:
+        track[i] = true
+        return True
+    return False
 
 
 def _regroup(run, lead: _Front, sub, L, d_min: float, d_max: float, reach: float):

@@ -3,14 +3,16 @@
 The pattern optimisation can check the formation along the whole interval, not only at its
 end: a candidate end point ``z`` of a short-term front is reached by one optimal segment, and
 the vehicle's positions on it at the interval's intermediate times are what the search then
-scores. These are the segments' positions for many candidates at once (vectorised), for
-scoring only; the chosen points' segments are backtracked in full afterwards.
+scores. These are the segments' positions for many candidates at once (vectorised), to guide
+the search: the chosen points' segments are backtracked in full, and the search checks them
+(:func:`oceanreach.formation.plan_formation`).
 
 * On an exact front (the characteristics from the follower's position) a candidate's segment is
   the ray ending there, interpolated between the two neighbouring rays — exact.
 * On a level-set front it is integrated backward from ``z`` with the heading ``∇T/|∇T|`` of
-  the arrival-time field (Eq. 8, Heun's scheme, half a cell per step) down to the start front's
-  time, then along the start front's rays.
+  the arrival-time field (Eq. 8, Heun's scheme, half a cell per step, each point projected back
+  onto its isochrone and kept in water cells as the backtracking does) down to the start
+  front's time, then along the start front's rays.
 """
 
 from __future__ import annotations
@@ -66,6 +68,52 @@ def _bilinear(grid, fields, x, y):
     return out
 
 
+def _onto(grid, T, gx, gy, p, t, cell):
+    # as the backtracking does (Appendix A.2): each point projected onto the isochrone T = t
+    # (by a cell at most), kept in the domain and in water cells
+    Tp, ax, ay = _bilinear(grid, (T, gx, gy), p[:, 0], p[:, 1])
+    g2 = ax * ax + ay * ay
+    ok = np.isfinite(Tp) & np.isfinite(g2) & (g2 > 0)
+    g2 = np.where(ok, g2, 1.0)
+    move = np.where(ok[:, None], ((Tp - t) / g2)[:, None] * np.stack([ax, ay], 1), 0.0)
+    size = np.hypot(move[:, 0], move[:, 1])
+    move *= np.minimum(1.0, cell / np.maximum(size, 1e-300))[:, None]
+    p = p - move
+    np.clip(p[:, 0], grid.x[0], grid.x[1], out=p[:, 0])
+    np.clip(p[:, 1], grid.y[0], grid.y[1], out=p[:, 1])
+    if grid.land is not None:
+        dry = np.flatnonzero(grid.dry(p[:, 0], p[:, 1]))
+        if dry.size:
+            p[dry] = _into_water_many(grid, p[dry])
+    return p
+
+
+def _into_water_many(grid, p):
+    # backtrack._into_water for many points in land cells: each onto the nearest point of a
+    # water cell among the 5 × 5 cells around it (left where there is none)
+    i = np.clip(np.floor((p[:, 0] - grid.x[0]) / grid.dx).astype(int), 0, grid.nx - 1)
+    j = np.clip(np.floor((p[:, 1] - grid.y[0]) / grid.dy).astype(int), 0, grid.ny - 1)
+    off = np.arange(-2, 3)
+    ii = i[:, None, None] + off[None, None, :]
+    jj = j[:, None, None] + off[None, :, None]
+    inside = (ii >= 0) & (ii < grid.nx) & (jj >= 0) & (jj < grid.ny)
+    wet = inside & ~grid.land[np.clip(jj, 0, grid.ny - 1), np.clip(ii, 0, grid.nx - 1)]
+    eps = 1e-9 * min(grid.dx, grid.dy)
+    x0 = grid.x[0] + ii * grid.dx
+    y0 = grid.y[0] + jj * grid.dy
+    shape = wet.shape
+    qx = np.broadcast_to(np.clip(p[:, 0, None, None], x0 + eps, x0 + grid.dx - eps), shape)
+    qy = np.broadcast_to(np.clip(p[:, 1, None, None], y0 + eps, y0 + grid.dy - eps), shape)
+    d = np.where(wet, np.hypot(qx - p[:, 0, None, None], qy - p[:, 1, None, None]), np.inf).reshape(len(p), -1)
+    k = np.argmin(d, axis=1)
+    rows = np.arange(len(p))
+    found = np.isfinite(d[rows, k])
+    out = p.copy()
+    out[found, 0] = qx.reshape(len(p), -1)[rows, k][found]
+    out[found, 1] = qy.reshape(len(p), -1)[rows, k][found]
+    return out
+
+
 def field_tracks(result, points, t1: float, times) -> np.ndarray:
     """Positions (n, S, 2) at ``times`` (ascending, ``t0 <= times <= t1``) on the optimal
     segments of the solve ``result`` that end at ``points`` at ``t1``."""
@@ -76,9 +124,9 @@ def field_tracks(result, points, t1: float, times) -> np.ndarray:
     if n == 0:
         return out
     grid, flow, F, disc = result.grid, result.flow, result.speed, result.disc
-    gx, gy = arrival_gradient(result)
-    gx = np.where(np.isfinite(gx), gx, 0.0)
-    gy = np.where(np.isfinite(gy), gy, 0.0)
+    T = np.asarray(result.arrival, dtype=float)
+    gx, gy = arrival_gradient(result)  # (NaN where unknown: the interpolation skips those)
+    cell = min(grid.dx, grid.dy)
     t_disc = disc.t0 + disc.tau
     vmax = flow.max_speed(result.t0, t1) or 0.0
     step = 0.5 * min(grid.dx, grid.dy) / (F + vmax)
@@ -107,9 +155,8 @@ def field_tracks(result, points, t1: float, times) -> np.ndarray:
             q = p + h * k1
             k2, _ = rhs(q, t - h)
             p = p + 0.5 * h * (k1 + k2)
-            np.clip(p[:, 0], grid.x[0], grid.x[1], out=p[:, 0])
-            np.clip(p[:, 1], grid.y[0], grid.y[1], out=p[:, 1])
             t -= h
+            p = _onto(grid, T, gx, gy, p, t, cell)
         at[s_stop] = p.copy()
     early = times < t_disc
     for k, s in enumerate(times):

@@ -212,3 +212,37 @@ def test_followers_that_cannot_keep_up_are_waited_for():
     capped = plan_formation(still, GRID, along=8, regroup=True, **kw)
     assert any(o.relaxed for o in capped.optimisations)
     assert capped.leader.arrival_time <= 1.25 * planned.arrival_time
+
+
+def test_the_bounds_along_an_interval_are_checked_on_the_segments_themselves(monkeypatch):
+    """The candidates' tracks only guide the search: the combination it picks is checked on the
+    backtracked segments, and searched again until they agree (to a quarter of a cell). Here the
+    tracks are wrong (every vehicle at its end point all the interval) in a current that
+    oscillates once per interval with an amplitude growing away from the leader's line: at the
+    optimisation times the triangle is back, in between it is stretched. No optimisation may
+    then claim the bounds (unrelaxed) while its segments break them at a sub-time."""
+    from oceanreach.formation import control
+
+    def jumping(self, points, times):
+        return np.repeat(np.asarray(points, dtype=float)[:, None, :], len(times), axis=1)
+
+    monkeypatch.setattr(control._Front, "tracks", jumping)
+    interval = 0.3 / 20.0 / 6  # the leader's straight route at F = 20, in N = 6 intervals
+    A = 1.6 * np.pi / interval  # a drift of 0.05 half-way through an interval at 0.05 off the line
+
+    def tide(x, y, t):
+        return A * np.clip(y - 0.2, -0.06, 0.06) * np.sin(2 * np.pi * t / interval), np.zeros_like(y)
+
+    flow = orc.flows.FunctionFlow(tide)
+    g = plan_formation(flow, GRID, leader_start=LEADER, leader_goal=(0.5, 0.2), followers=FOLLOWERS,
+                       speed=20.0, N=6, d_max=0.08, along=8)
+    edges = np.concatenate([[0.0], [o.t for o in g.optimisations]])
+    checked = 0
+    for o, a, b in zip(g.optimisations, edges[:-1], edges[1:], strict=True):
+        sub = a + (b - a) * np.arange(1, 10) / 9
+        P = np.stack([r.position_at(sub) for r in g.routes], axis=1)
+        sides = np.linalg.norm(np.roll(P, -1, axis=1) - P, axis=-1)
+        if not o.relaxed:
+            checked += 1
+            assert sides.max() <= o.d_max + 0.5 * H
+    assert checked >= 2  # measured: 2 of the 6 keep d_max; without the check d_max is broken by 0.035

@@ -3,8 +3,9 @@
 name: philippines-formation
 description: >-
   Section 5.3: two groups of three (south, 27 cm/s; north, 54 cm/s) keeping equilateral
-  triangles (d_max = 20 km, N = 15) while their leaders go to 8°46'N 120°18'E, on a 3 km grid
-  with the GSHHG coastline in the synthetic Philippine ocean model.
+  triangles (d_max = 20 km, N = 15, checked along each interval, leaders regrouping the others)
+  while their leaders go to 8°46'N 120°18'E, on a 3 km grid with the GSHHG coastline in the
+  synthetic Philippine ocean model.
 units: SI
 start_date: 2009-02-05T00:00:00Z
 domain:
@@ -24,6 +25,8 @@ formations:
     score: {kind: regular-polygon, lambda_side: 1.0, lambda_angle: 0.0}
     N: 15
     d_max: 20 km
+    along: 8                           # the bounds and γ checked at 8 times inside each interval
+    regroup: true                      # the leader waits (Remark 8) when the others cannot keep up
   - name: north
     leader: {name: leader, start: "17°7'N 124°54'E", goal: "8°46'N 120°18'E", speed: 54 cm/s}
     followers:
@@ -32,6 +35,8 @@ formations:
     score: {kind: regular-polygon, lambda_side: 1.0, lambda_angle: 0.0}
     N: 15
     d_max: 20 km
+    along: 8
+    regroup: true
 planning:
   preset: default
   max_step: 5 min
