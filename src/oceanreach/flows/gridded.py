@@ -102,8 +102,10 @@ def _bilinear_point(rec, j, wy, i, wx, weight):  # pragma: no cover - compiled
         sea = (w00 * rec[2, j, i] + w01 * rec[2, j, i + 1]
                + w10 * rec[2, j + 1, i] + w11 * rec[2, j + 1, i + 1])
         scale = weight / sea if sea > 0.0 else np.nan
-    u = scale * (w00 * rec[0, j, i] + w01 * rec[0, j, i + 1] + w10 * rec[0, j + 1, i] + w11 * rec[0, j + 1, i + 1])
-    v = scale * (w00 * rec[1, j, i] + w01 * rec[1, j, i + 1] + w10 * rec[1, j + 1, i] + w11 * rec[1, j + 1, i + 1])
+    u = scale * (w00 * rec[0, j, i] + w01 * rec[0, j, i + 1]
+                 + w10 * rec[0, j + 1, i] + w11 * rec[0, j + 1, i + 1])
+    v = scale * (w00 * rec[1, j, i] + w01 * rec[1, j, i + 1]
+                 + w10 * rec[1, j + 1, i] + w11 * rec[1, j + 1, i + 1])
     return u, v
 
 

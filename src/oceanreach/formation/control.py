@@ -408,7 +408,7 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
             return i, segs[(k, i)]
 
         def run(lo, hi, L=L, L_track=L_track, fronts=fronts, tracks=tracks, keep=keep, tie=tie,
-                sub=sub):
+                sub=sub, segs=segs):
             # with tracks, the chosen combination is checked on the segments themselves: the
             # tracks of its candidates are replaced by their backtracked positions (the tracks
             # follow the arrival field, which two optimal ways round an island can tell apart

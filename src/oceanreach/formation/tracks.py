@@ -104,7 +104,8 @@ def _into_water_many(grid, p):
     shape = wet.shape
     qx = np.broadcast_to(np.clip(p[:, 0, None, None], x0 + eps, x0 + grid.dx - eps), shape)
     qy = np.broadcast_to(np.clip(p[:, 1, None, None], y0 + eps, y0 + grid.dy - eps), shape)
-    d = np.where(wet, np.hypot(qx - p[:, 0, None, None], qy - p[:, 1, None, None]), np.inf).reshape(len(p), -1)
+    d = np.where(wet, np.hypot(qx - p[:, 0, None, None], qy - p[:, 1, None, None]), np.inf)
+    d = d.reshape(len(p), -1)
     k = np.argmin(d, axis=1)
     rows = np.arange(len(p))
     found = np.isfinite(d[rows, k])
