@@ -32,7 +32,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from oceanreach.errors import InvalidInput, PlanningError
+from oceanreach.errors import InvalidInput, PlanningError, UnreachableGoal
 from oceanreach.formation.scores import RegularPolygon
 from oceanreach.formation.search import search, search_centre, search_regular
 from oceanreach.formation.tracks import disc_tracks, field_tracks
@@ -294,8 +294,8 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
         score is then the root mean square of γ over the interval's sub-times, not only its
         value at the end (0, the default: at the optimisation times only, Eq. 17 as written).
         The candidates' positions come from vectorised tracks (:mod:`oceanreach.formation.tracks`);
-        the combination found is checked on its backtracked segments themselves and the search
-        repeated with their positions until the two agree to a quarter of a cell.
+        the bounds of the combination found are checked on its backtracked segments themselves,
+        and where they fail the search is repeated with the segments' positions.
         With ``reference="centre"`` only the optimisation times are checked.
     regroup : bool
         (Off by default.) When no combination keeps the bounds (Remark 8), search the leader's own short-term
@@ -409,23 +409,27 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
 
         def run(lo, hi, L=L, L_track=L_track, fronts=fronts, tracks=tracks, keep=keep, tie=tie,
                 sub=sub, segs=segs):
-            # with tracks, the chosen combination is checked on the segments themselves: the
-            # tracks of its candidates are replaced by their backtracked positions (the tracks
-            # follow the arrival field, which two optimal ways round an island can tell apart
-            # from the backtracking), and the search done again, until they agree to a quarter
-            # of a cell; after VERIFY rounds without agreement, the search is made again among
-            # the candidates whose segments are known
+            # with tracks, the chosen combination's bounds are checked on its backtracked
+            # segments themselves (the tracks follow the arrival field, which two optimal ways
+            # round an island can tell apart from the backtracking); where they fail, the
+            # candidates' tracks become the segments' positions and the search is done again.
+            # After VERIFY rounds, the search is made among the candidates whose segments are
+            # known
             for _ in range(VERIFY):
                 res = finder(score, L, [f.points for f in fronts], lo, hi, keep=keep, tie=tie,
                              tracks=tracks, leader_track=L_track if tracks is not None else None)
                 if tracks is None or res.points is None:
                     return res
-                changed = False
+                true = []
                 for k in range(len(fronts)):
                     i, seg = segment_of(k, res.points[k])
-                    changed |= _checked(tracks[k], i, seg, sub, 0.25 * h)
-                if not changed:
+                    pos = seg.position_at(sub)
+                    pos[-1] = tracks[k][i, -1]  # (the point itself)
+                    true.append((i, pos))
+                if _within(np.stack([L_track, *(p for _, p in true)], axis=1), lo, hi):
                     return res
+                for k, (i, pos) in enumerate(true):
+                    tracks[k][i] = pos
             known = [sorted(i for (q, i) in segs if q == k) for k in range(len(fronts))]
             return finder(score, L, [tracks[k][known[k], -1] for k in range(len(fronts))], lo, hi,
                           keep=keep, tie=tie, tracks=[tracks[k][known[k]] for k in range(len(fronts))],
@@ -449,18 +453,26 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
                     if along:  # the pattern along the leader's own segment, not its track
                         res_z = run(d_min, d_max, L=z, L_track=seg.position_at(sub), tie=0.0)
                     z = tuple(map(float, seg.xy[-1]))
-                    new = plan(flow, grid, start=z, goal=leader_goal, speed=float(speeds[0]),
-                               t0=t_next, settings=settings, obstacles=obstacles, name="leader",
-                               simulate=False, keep_out=keep_out)
+                    try:
+                        new = plan(flow, grid, start=z, goal=leader_goal, speed=float(speeds[0]),
+                                   t0=t_next, settings=settings, obstacles=obstacles, name="leader",
+                                   simulate=False, keep_out=keep_out)
+                    except UnreachableGoal:  # from there, not within the flow's time span
+                        new = None
                     # what the leader gained on its goal over the interval (the interval itself
                     # on its plan; 0 had it stood still). A regroup may cost the leader at most
                     # one more interval, the mission may grow by at most max_delay of the
                     # leader's optimal duration, and there are at most as many regroups as
                     # planned optimisations: a group cannot wait in front of a passage for ever
-                    gain = (route_L.arrival_time - t_prev) - (new.arrival_time - t_next)
-                    events[-1]["leader_gain"] = float(gain)
-                    late = new.arrival_time - planned.arrival_time
-                    if (res_z.points is not None and gain > -interval and n_regroups < n_planned
+                    if new is None:
+                        events[-1]["leader_goal_unreachable"] = True
+                        gain = late = -np.inf
+                    else:
+                        gain = (route_L.arrival_time - t_prev) - (new.arrival_time - t_next)
+                        events[-1]["leader_gain"] = float(gain)
+                        late = new.arrival_time - planned.arrival_time
+                    if (new is not None and res_z.points is not None and gain > -interval
+                            and n_regroups < n_planned
                             and late <= max_delay * (planned.arrival_time - float(t0))):
                         n_regroups += 1
                         res, leader_seg, new_route, regrouped = res_z, seg, new, True
@@ -541,15 +553,12 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
                            wall_s=_time.perf_counter() - wall0)
 
 
-def _checked(track: np.ndarray, i: int, seg: Route, sub: np.ndarray, tol: float) -> bool:
-    """Candidate ``i``'s track (``track[i]``, (S, 2), its last position the point itself) set
-    to its segment's positions at ``sub`` when they differ by more than ``tol``; True if so."""
-    true = seg.position_at(sub)
-    true[-1] = track[i, -1]
-    if np.max(np.hypot(*(true - track[i]).T)) > tol:
-        track[i] = true
-        return True
-    return False
+def _within(P: np.ndarray, lo: float, hi: float) -> bool:
+    """Every pair of the vehicles at positions ``P`` (S, m, 2) within ``[lo, hi]`` at every
+    time."""
+    d = np.linalg.norm(P[:, :, None, :] - P[:, None, :, :], axis=-1)
+    a, b = np.triu_indices(P.shape[1], k=1)
+    return bool(np.all((d[:, a, b] >= lo) & (d[:, a, b] <= hi)))
 
 
 def _regroup(run, lead: _Front, sub, L, d_min: float, d_max: float, reach: float):

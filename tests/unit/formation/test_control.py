@@ -216,7 +216,7 @@ def test_followers_that_cannot_keep_up_are_waited_for():
 
 def test_the_bounds_along_an_interval_are_checked_on_the_segments_themselves(monkeypatch):
     """The candidates' tracks only guide the search: the combination it picks is checked on the
-    backtracked segments, and searched again until they agree (to a quarter of a cell). Here the
+    backtracked segments, and searched again where they break the bounds. Here the
     tracks are wrong (every vehicle at its end point all the interval) in a current that
     oscillates once per interval with an amplitude growing away from the leader's line: at the
     optimisation times the triangle is back, in between it is stretched. No optimisation may
@@ -244,5 +244,30 @@ def test_the_bounds_along_an_interval_are_checked_on_the_segments_themselves(mon
         sides = np.linalg.norm(np.roll(P, -1, axis=1) - P, axis=-1)
         if not o.relaxed:
             checked += 1
-            assert sides.max() <= o.d_max + 0.5 * H
+            assert sides.max() <= o.d_max * (1 + 1e-9)
     assert checked >= 2  # measured: 2 of the 6 keep d_max; without the check d_max is broken by 0.035
+
+
+def test_a_regroup_from_where_the_goal_cannot_be_reached_in_time_is_not_taken(monkeypatch):
+    """A regroup needs the leader's new route from its new point; when that goal is not
+    reachable there (say, before the currents end), the regroup is not taken: the event says
+    so and the bounds are relaxed instead, with no error."""
+    from oceanreach.formation import control
+
+    real = control.plan
+    calls = []
+
+    def plan(*args, **kw):
+        calls.append(kw.get("t0"))
+        if len(calls) > 1:  # every re-plan after a regroup
+            raise orc.UnreachableGoal("goals[0]: goal not reachable by t_max")
+        return real(*args, **kw)
+
+    monkeypatch.setattr(control, "plan", plan)
+    still = orc.flows.Uniform(u=0.0, v=0.0)
+    g = plan_formation(still, GRID, leader_start=LEADER, leader_goal=(0.5, 0.2), followers=FOLLOWERS,
+                       speed=(20.0, 13.0, 13.0), N=6, d_max=0.08, along=8, regroup=True, max_delay=1.5)
+    assert len(calls) > 1
+    assert not any(o.regrouped for o in g.optimisations) and any(o.relaxed for o in g.optimisations)
+    assert any(e.get("leader_goal_unreachable") for e in g.events)
+    assert g.leader.arrival_time == g.optimisations[-1].t
