@@ -275,7 +275,8 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
     d_min, d_max : float
         Bounds on the distance between every pair of vehicles at the optimisation times.
     fallback : "relax" or "error"
-        What to do when no combination satisfies the bounds.
+        What to do when no combination satisfies the bounds: widen them as little as is
+        feasible (d_min × 0.8^x, d_max × 1.25^x, x found to 1/32), or raise.
     spacing : float
         Spacing of the points of the discretised fronts; default a quarter of a cell.
     reference : "leader" or "centre"
@@ -485,10 +486,23 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
                     f"{list(res.candidates)}); widen the bounds, slow a follower, or use "
                     "fallback='relax'")
             if res.points is None:
-                for _ in range(40):
-                    lo, hi, relaxed = lo * 0.8, hi * 1.25, True
-                    res = run(lo, hi)
+                # the least relaxation that is feasible: a quarter at a time, then bisected to
+                # a 32nd of that step, so that a group that had to spread spreads no more than
+                # it must (and can close up again)
+                def bounds(x):
+                    return d_min * 0.8 ** x, d_max * 1.25 ** x
+
+                for k in range(1, 41):
+                    res = run(*bounds(k))
                     if res.points is not None:
+                        a, b = k - 1.0, float(k)
+                        for _ in range(5):
+                            res_m = run(*bounds(0.5 * (a + b)))
+                            if res_m.points is not None:
+                                b, res = 0.5 * (a + b), res_m
+                            else:
+                                a = 0.5 * (a + b)
+                        lo, hi, relaxed = *bounds(b), True
                         break
                 if res.points is None:
                     lo, hi = 0.0, np.inf

@@ -68,6 +68,14 @@ def test_an_unsatisfiable_bound_is_detected():
     g = plan_formation(flow, GRID, followers=FOLLOWERS, **kw)
     assert g.events and g.events[0]["d_max"] == 0.06 and g.events[0]["relaxed_d_max"] > 0.06
     assert g.optimisations[0].relaxed
+    # relaxed no more than needed: 1.25^(1/32) (0.7 %) tighter, no combination exists
+    from oceanreach.formation.search import search_regular
+
+    for o in g.optimisations:
+        if o.relaxed:
+            assert search_regular(RegularPolygon(), o.leader, o.fronts, o.d_min, o.d_max).points is not None
+            assert search_regular(RegularPolygon(), o.leader, o.fronts, o.d_min,
+                                  o.d_max / 1.25 ** (1 / 32)).points is None
 
 
 @pytest.mark.parametrize(("kw", "message"), [
