@@ -44,7 +44,8 @@ from oceanreach.planning.backtrack import backtrack, kept_out
 from oceanreach.planning.plan import check_clearance, plan
 from oceanreach.planning.route import Route
 
-#: rounds of checking the search's pick on its segments before every candidate's is computed
+#: rounds of checking the search's pick on its segments; after them the search keeps to the
+#: candidates whose segments are known
 VERIFY = 8
 
 __all__ = ["FormationInfeasible", "FormationResult", "Optimisation", "plan_formation"]
@@ -467,17 +468,15 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
                     # planned optimisations: a group cannot wait in front of a passage for ever
                     if new is None:
                         events[-1]["leader_goal_unreachable"] = True
-                        gain = late = -np.inf
                     else:
                         gain = (route_L.arrival_time - t_prev) - (new.arrival_time - t_next)
                         events[-1]["leader_gain"] = float(gain)
                         late = new.arrival_time - planned.arrival_time
-                    if (new is not None and res_z.points is not None and gain > -interval
-                            and n_regroups < n_planned
-                            and late <= max_delay * (planned.arrival_time - float(t0))):
-                        n_regroups += 1
-                        res, leader_seg, new_route, regrouped = res_z, seg, new, True
-                        events[-1].update({"regrouped": True, "leader_moved_to": list(z)})
+                        if (res_z.points is not None and gain > -interval and n_regroups < n_planned
+                                and late <= max_delay * (planned.arrival_time - float(t0))):
+                            n_regroups += 1
+                            res, leader_seg, new_route, regrouped = res_z, seg, new, True
+                            events[-1].update({"regrouped": True, "leader_moved_to": list(z)})
                 fronts_wall += _time.perf_counter() - w1
             if res.points is None and fallback == "error":
                 raise FormationInfeasible(

@@ -104,7 +104,10 @@ class History:
             frame = np.empty(self.shape, dtype=np.float32)  # land (1e30) stays huge; NaN when read
             _full(level, frame)
             self._base = frame
-            self._band = _Band(spans) if spans is not None else None
+            if spans is None:
+                self._band = None
+            elif self._band is None or spans is not self._band.spans:
+                self._band = _Band(spans)
             self._kept.append((frame, None, None))
             self._bytes += frame.nbytes
             self._pending_full = False

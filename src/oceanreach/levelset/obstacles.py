@@ -125,29 +125,22 @@ def list_cells(kinds, params, vstart, vcount, verts, centres, vels, extents, inb
                     d = _polygon_distance(px, py, verts, vstart[k], vcount[k])
                 if d >= margin:
                     continue
-                if apart:
+                m = n
+                if not apart:  # a cell already listed keeps the deepest obstacle's velocity
+                    if slot[J, I] >= 0:
+                        m = slot[J, I]
+                        if d >= depth[J, I]:
+                            continue
+                    else:
+                        slot[J, I] = n
+                    depth[J, I] = d
+                if m == n:
                     out_cells[n, 0] = J
                     out_cells[n, 1] = I
-                    out_vel[n, 0] = uk
-                    out_vel[n, 1] = vk
-                    out_vel[n, 2] = margin - d
                     n += 1
-                    continue
-                m = slot[J, I]
-                if m < 0:
-                    slot[J, I] = n
-                    depth[J, I] = d
-                    out_cells[n, 0] = J
-                    out_cells[n, 1] = I
-                    out_vel[n, 0] = uk
-                    out_vel[n, 1] = vk
-                    out_vel[n, 2] = margin - d
-                    n += 1
-                elif d < depth[J, I]:
-                    depth[J, I] = d
-                    out_vel[m, 0] = uk
-                    out_vel[m, 1] = vk
-                    out_vel[m, 2] = margin - d
+                out_vel[m, 0] = uk
+                out_vel[m, 1] = vk
+                out_vel[m, 2] = margin - d
     if not apart:
         for m in range(n):
             slot[out_cells[m, 0], out_cells[m, 1]] = -1
