@@ -455,25 +455,24 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
                     if along:  # the pattern along the leader's own segment, not its track
                         res_z = run(d_min, d_max, L=z, L_track=seg.position_at(sub), tie=0.0)
                     z = tuple(map(float, seg.xy[-1]))
-                    try:
-                        new = plan(flow, grid, start=z, goal=leader_goal, speed=float(speeds[0]),
-                                   t0=t_next, settings=settings, obstacles=obstacles, name="leader",
-                                   simulate=False, keep_out=keep_out)
-                    except UnreachableGoal:  # from there, not within the flow's time span
-                        new = None
                     # what the leader gained on its goal over the interval (the interval itself
                     # on its plan; 0 had it stood still). A regroup may cost the leader at most
                     # one more interval, the mission may grow by at most max_delay of the
                     # leader's optimal duration, and there are at most as many regroups as
                     # planned optimisations: a group cannot wait in front of a passage for ever
-                    if new is None:
-                        events[-1]["leader_goal_unreachable"] = True
-                    else:
+                    new = None
+                    if res_z.points is not None and n_regroups < n_planned:
+                        try:
+                            new = plan(flow, grid, start=z, goal=leader_goal, speed=float(speeds[0]),
+                                       t0=t_next, settings=settings, obstacles=obstacles,
+                                       name="leader", simulate=False, keep_out=keep_out)
+                        except UnreachableGoal:  # from there, not within the flow's time span
+                            events[-1]["leader_goal_unreachable"] = True
+                    if new is not None:
                         gain = (route_L.arrival_time - t_prev) - (new.arrival_time - t_next)
                         events[-1]["leader_gain"] = float(gain)
                         late = new.arrival_time - planned.arrival_time
-                        if (res_z.points is not None and gain > -interval and n_regroups < n_planned
-                                and late <= max_delay * (planned.arrival_time - float(t0))):
+                        if gain > -interval and late <= max_delay * (planned.arrival_time - float(t0)):
                             n_regroups += 1
                             res, leader_seg, new_route, regrouped = res_z, seg, new, True
                             events[-1].update({"regrouped": True, "leader_moved_to": list(z)})

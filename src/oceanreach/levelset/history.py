@@ -15,6 +15,8 @@ is dropped (the full snapshots that the kept steps stand on stay).
 
 from __future__ import annotations
 
+import bisect
+
 import numba as nb
 import numpy as np
 
@@ -159,7 +161,7 @@ class History:
             if s.step not in (None, 1):
                 raise ValueError(f"History.block: slice {s!r} must have step 1")
         ts = self.times
-        k = int(np.searchsorted(ts, t))
+        k = bisect.bisect_left(ts, t)
         if k <= 0:
             out = self._block(0, js, is_)
         elif k >= len(ts):

@@ -176,14 +176,31 @@ def _out_of_obstacles(obstacles, p: np.ndarray, t: float, clearance: float) -> n
 def _bilinear(fields, j, i, tx, ty):
     # bilinear values of cell-centred fields from cell (j, i) at fractions (tx, ty), weighting
     # the finite corners only
-    w = np.array([(1 - tx) * (1 - ty), tx * (1 - ty), (1 - tx) * ty, tx * ty])
-    out = []
-    for f in fields:
-        v = np.array([f[j, i], f[j, i + 1], f[j + 1, i], f[j + 1, i + 1]])
-        ok = np.isfinite(v)
-        ws = w[ok].sum()
-        out.append(float(np.dot(w[ok], v[ok]) / ws) if ws > 1e-12 else np.nan)
-    return out
+    return [_bilinear_one(f, j, i, tx, ty) for f in fields]
+
+
+@nb.njit(cache=True)
+def _bilinear_one(f, j, i, tx, ty):  # pragma: no cover - compiled
+    w = ((1 - tx) * (1 - ty), tx * (1 - ty), (1 - tx) * ty, tx * ty)
+    v = (f[j, i], f[j, i + 1], f[j + 1, i], f[j + 1, i + 1])
+    num = 0.0
+    den = 0.0
+    for k in range(4):
+        if np.isfinite(v[k]):
+            num += w[k] * v[k]
+            den += w[k]
+    return num / den if den > 1e-12 else np.nan
+
+
+@nb.njit(cache=True)
+def _levels_at(P, dx, dy, j, i, tx, ty):  # pragma: no cover - compiled
+    # φ and its gradient (as _axis_gradient) on the block P, bilinear at cell (j, i) + (tx, ty)
+    gx = np.empty_like(P)
+    gy = np.empty_like(P)
+    _gradient_kernel(P, dx, gx)
+    _gradient_kernel(P.T, dy, gy.T)
+    return (_bilinear_one(P, j, i, tx, ty), _bilinear_one(gx, j, i, tx, ty),
+            _bilinear_one(gy, j, i, tx, ty))
 
 
 class _Field:
@@ -195,8 +212,8 @@ class _Field:
 
     def __call__(self, x: float, y: float):
         g = self.grid
-        fx = np.clip((x - g.x[0]) / g.dx - 0.5, 0.0, g.nx - 1.0)
-        fy = np.clip((y - g.y[0]) / g.dy - 0.5, 0.0, g.ny - 1.0)
+        fx = min(max((x - g.x[0]) / g.dx - 0.5, 0.0), g.nx - 1.0)
+        fy = min(max((y - g.y[0]) / g.dy - 0.5, 0.0), g.ny - 1.0)
         i = min(int(fx), g.nx - 2)
         j = min(int(fy), g.ny - 2)
         return _bilinear(self.fields, j, i, fx - i, fy - j)
@@ -214,15 +231,13 @@ class _Levels:
 
     def __call__(self, x: float, y: float, s: float):
         g = self.grid
-        fx = np.clip((x - g.x[0]) / g.dx - 0.5, 0.0, g.nx - 1.0)
-        fy = np.clip((y - g.y[0]) / g.dy - 0.5, 0.0, g.ny - 1.0)
+        fx = min(max((x - g.x[0]) / g.dx - 0.5, 0.0), g.nx - 1.0)
+        fy = min(max((y - g.y[0]) / g.dy - 0.5, 0.0), g.ny - 1.0)
         i = min(int(fx), g.nx - 2)
         j = min(int(fy), g.ny - 2)
         j0, i0 = max(j - 1, 0), max(i - 1, 0)
         P = self.history.block(s, slice(j0, min(j + 3, g.ny)), slice(i0, min(i + 3, g.nx)))
-        gx = _axis_gradient(P, 1, g.dx)
-        gy = _axis_gradient(P, 0, g.dy)
-        return _bilinear((P, gx, gy), j - j0, i - i0, fx - i, fy - j)
+        return _levels_at(P, float(g.dx), float(g.dy), j - j0, i - i0, fx - i, fy - j)
 
 
 class _Untimed:
