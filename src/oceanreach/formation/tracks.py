@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 
 from oceanreach.levelset.start import nearest_edges
-from oceanreach.planning.backtrack import arrival_gradient
+from oceanreach.planning.backtrack import arrival_gradient, into_water_many
 
 __all__ = ["disc_tracks", "field_tracks"]
 
@@ -84,35 +84,8 @@ def _onto(grid, T, gx, gy, p, t, cell):
     if grid.land is not None:
         dry = np.flatnonzero(grid.dry(p[:, 0], p[:, 1]))
         if dry.size:
-            p[dry] = _into_water_many(grid, p[dry])
+            p[dry] = into_water_many(grid, p[dry])
     return p
-
-
-def _into_water_many(grid, p):
-    # backtrack._into_water for many points in land cells: each onto the nearest point of a
-    # water cell among the 5 × 5 cells around it (left where there is none)
-    i = np.clip(np.floor((p[:, 0] - grid.x[0]) / grid.dx).astype(int), 0, grid.nx - 1)
-    j = np.clip(np.floor((p[:, 1] - grid.y[0]) / grid.dy).astype(int), 0, grid.ny - 1)
-    off = np.arange(-2, 3)
-    ii = i[:, None, None] + off[None, None, :]
-    jj = j[:, None, None] + off[None, :, None]
-    inside = (ii >= 0) & (ii < grid.nx) & (jj >= 0) & (jj < grid.ny)
-    wet = inside & ~grid.land[np.clip(jj, 0, grid.ny - 1), np.clip(ii, 0, grid.nx - 1)]
-    eps = 1e-9 * min(grid.dx, grid.dy)
-    x0 = grid.x[0] + ii * grid.dx
-    y0 = grid.y[0] + jj * grid.dy
-    shape = wet.shape
-    qx = np.broadcast_to(np.clip(p[:, 0, None, None], x0 + eps, x0 + grid.dx - eps), shape)
-    qy = np.broadcast_to(np.clip(p[:, 1, None, None], y0 + eps, y0 + grid.dy - eps), shape)
-    d = np.where(wet, np.hypot(qx - p[:, 0, None, None], qy - p[:, 1, None, None]), np.inf)
-    d = d.reshape(len(p), -1)
-    k = np.argmin(d, axis=1)
-    rows = np.arange(len(p))
-    found = np.isfinite(d[rows, k])
-    out = p.copy()
-    out[found, 0] = qx.reshape(len(p), -1)[rows, k][found]
-    out[found, 1] = qy.reshape(len(p), -1)[rows, k][found]
-    return out
 
 
 def field_tracks(result, points, t1: float, times) -> np.ndarray:

@@ -321,8 +321,8 @@ class Coastline:
         """A function ``p -> p`` (metres, shape (2,)) that moves a point inside land to the
         nearest point of the coast, then ``margin`` metres further into the sea (where another
         coast lies across a narrower gap, to the nearest point ``margin`` metres off both);
-        points in the sea are returned as they are. The backtracking of routes takes it (``keep_out``), so a
-        route stays off the polygons, not only off the grid's land cells."""
+        points in the sea are returned as they are. The backtracking of routes takes it
+        (``keep_out``), so a route stays off the polygons, not only off the grid's land cells."""
         P = self._in(proj)
 
         def off(point, part, extras):

@@ -67,16 +67,21 @@ class Motion(ABC):
         """True when the obstacle never moves."""
         return False
 
+    #: True for motions whose :meth:`max_speed` is the same over every interval
+    constant_speed = False
+
     @property
     def speed_bound(self) -> float | None:
         """A bound of ``|velocity|`` at all times, when there is one as tight as
         :meth:`max_speed` over any interval (the solve then asks once); else None."""
-        return None
+        return self.max_speed(-np.inf, np.inf) if self.constant_speed else None
 
 
 class Fixed(Motion):
     """A stationary obstacle at ``position`` (default the origin: then a polygon's vertices
     are absolute coordinates)."""
+
+    constant_speed = True
 
     def __init__(self, position=(0.0, 0.0)) -> None:
         self.p = _point("Fixed.position", position)
@@ -93,9 +98,6 @@ class Fixed(Motion):
     def max_speed(self, t0, t1):
         return 0.0
 
-    @property
-    def speed_bound(self) -> float:
-        return 0.0
 
     def state(self, t):
         return float(self.p[0]), float(self.p[1]), 0.0, 0.0
@@ -107,6 +109,8 @@ class Fixed(Motion):
 
 class ConstantVelocity(Motion):
     """At ``position`` at time ``t0``, moving at ``velocity`` (before and after)."""
+
+    constant_speed = True
 
     def __init__(self, position, velocity, t0: float = 0.0) -> None:
         self.p = _point("ConstantVelocity.position", position)
@@ -127,9 +131,6 @@ class ConstantVelocity(Motion):
     def max_speed(self, t0, t1):
         return float(np.hypot(*self.v))
 
-    @property
-    def speed_bound(self) -> float:
-        return float(np.hypot(*self.v))
 
     def state(self, t):
         dt = float(t) - self.t0
@@ -144,6 +145,8 @@ class Patrol(Motion):
     previous one when ``start`` is the last); at the ends it turns back, so it goes
     ``p0 → p1 → … → p_{n-1} → … → p1 → p0 → …`` for ever (and before ``t0`` likewise).
     """
+
+    constant_speed = True
 
     def __init__(self, points, speed: float, start: int = 0, t0: float = 0.0) -> None:
         try:
@@ -195,9 +198,6 @@ class Patrol(Motion):
     def max_speed(self, t0, t1):
         return self.speed
 
-    @property
-    def speed_bound(self) -> float:
-        return self.speed
 
 
 class Timetable(Motion):

@@ -85,20 +85,35 @@ def _into_water(grid, p: np.ndarray) -> np.ndarray:
     j, i = grid.cell_of(p[0], p[1])
     if not grid.land[j, i]:
         return p
-    best, best_d = p, np.inf
+    return into_water_many(grid, p[None])[0]
+
+
+def into_water_many(grid, p: np.ndarray) -> np.ndarray:
+    """Points (n, 2) in the domain, in land cells, each onto the nearest point of a water cell
+    among the 5 × 5 cells around it (left where there is none; the first of equally near
+    cells, row by row)."""
+    i = np.clip(np.floor((p[:, 0] - grid.x[0]) / grid.dx).astype(int), 0, grid.nx - 1)
+    j = np.clip(np.floor((p[:, 1] - grid.y[0]) / grid.dy).astype(int), 0, grid.ny - 1)
+    off = np.arange(-2, 3)
+    ii = i[:, None, None] + off[None, None, :]
+    jj = j[:, None, None] + off[None, :, None]
+    inside = (ii >= 0) & (ii < grid.nx) & (jj >= 0) & (jj < grid.ny)
+    wet = inside & ~grid.land[np.clip(jj, 0, grid.ny - 1), np.clip(ii, 0, grid.nx - 1)]
     eps = 1e-9 * min(grid.dx, grid.dy)
-    for jj in range(max(j - 2, 0), min(j + 3, grid.ny)):
-        for ii in range(max(i - 2, 0), min(i + 3, grid.nx)):
-            if grid.land[jj, ii]:
-                continue
-            x0 = grid.x[0] + ii * grid.dx
-            y0 = grid.y[0] + jj * grid.dy
-            q = np.array([np.clip(p[0], x0 + eps, x0 + grid.dx - eps),
-                          np.clip(p[1], y0 + eps, y0 + grid.dy - eps)])
-            d = float(np.hypot(*(q - p)))
-            if d < best_d:
-                best, best_d = q, d
-    return best
+    x0 = grid.x[0] + ii * grid.dx
+    y0 = grid.y[0] + jj * grid.dy
+    shape = wet.shape
+    qx = np.broadcast_to(np.clip(p[:, 0, None, None], x0 + eps, x0 + grid.dx - eps), shape)
+    qy = np.broadcast_to(np.clip(p[:, 1, None, None], y0 + eps, y0 + grid.dy - eps), shape)
+    d = np.where(wet, np.hypot(qx - p[:, 0, None, None], qy - p[:, 1, None, None]), np.inf)
+    d = d.reshape(len(p), -1)
+    k = np.argmin(d, axis=1)
+    rows = np.arange(len(p))
+    found = np.isfinite(d[rows, k])
+    out = np.array(p, dtype=float)
+    out[found, 0] = qx.reshape(len(p), -1)[rows, k][found]
+    out[found, 1] = qy.reshape(len(p), -1)[rows, k][found]
+    return out
 
 
 def causal(T: np.ndarray, grid, speed: float, t_start: float, sweeps: int = 10_000) -> np.ndarray:

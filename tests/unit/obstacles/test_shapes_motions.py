@@ -366,3 +366,13 @@ def test_obstacle_cells_on_the_grid():
     # with a margin of 0.06 those at (±0.25, ±0.25), (±0.05, ±0.35), (±0.35, ±0.05), 0.354, join
     assert ob.cells(grid, 0.0, margin=0.02).sum() == 32
     assert ob.cells(grid, 0.0, margin=0.06).sum() == 32 + 12
+
+
+def test_speed_bounds_at_all_times():
+    # asked once by the solve: the motions whose speed never changes give it, the others None
+    from oceanreach.obstacles import Fixed, Patrol, Timetable
+
+    assert Fixed((1.0, 2.0)).speed_bound == 0.0
+    assert ConstantVelocity((0.0, 0.0), (3.0, 4.0)).speed_bound == 5.0
+    assert Patrol([(0.0, 0.0), (1.0, 0.0)], 0.7).speed_bound == 0.7
+    assert Timetable([0.0, 1.0, 2.0], [(0.0, 0.0), (1.0, 0.0), (1.0, 3.0)]).speed_bound is None
