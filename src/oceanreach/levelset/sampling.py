@@ -11,6 +11,12 @@ flows cost O(nx + ny) transcendental calls) and interpolated in time inside the 
   lattice of spacing ``Δ = τ (tolerance / 0.07)^(1/4)``, whose interpolation error
   ``(9/16) Δ⁴ |∂⁴V/∂t⁴| / 24`` stays below ``tolerance · max|V|`` when ``|∂⁴V/∂t⁴| ≲ 3|V|/τ⁴``;
 * any other flow: a fresh sample at every step's mid-time.
+
+A sample covers a box of the grid around the band, not the whole grid: the band's bounding box
+widened by ``MARGIN`` cells, so that the band still fits after most rebuilds (the solver tells
+the sampler each new band with :meth:`FlowSampler.cover`; a slot whose box does not hold it is
+sampled again). Only the first sample of a solve covers the whole grid: it checks the current
+for missing values in the water once, wherever the front may go later.
 """
 
 from __future__ import annotations
@@ -35,6 +41,10 @@ __all__ = ["FlowSampler", "clear_shared"]
 _SHARED: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 #: Bytes of samples kept, over all flows (least recently used first out).
 SHARED_BYTES = 256 * 2**20
+#: Cells a sample's box reaches beyond the band's bounding box, and the step its edges snap to
+#: (boxes repeat from solve to solve, and between the rebuilds of one).
+MARGIN = 8
+SNAP = 16
 
 
 @nb.njit(cache=True, nogil=True)
@@ -76,20 +86,47 @@ def _shared_get(flow, key):
     return table[key]
 
 
-def _shareable(flow, shapes) -> bool:
-    # whether a snapshot of these shapes can be kept in the table of this flow
+def _shareable(flow) -> bool:
+    # whether snapshots can be kept in the table of this flow
     try:
         weakref.ref(flow)
     except TypeError:
         return False
-    return 8 * sum(a * b for a, b in shapes) <= SHARED_BYTES
+    return True
+
+
+def _holds(outer, inner) -> bool:
+    # whether the box ``outer`` = (j0, j1, i0, i1) of cells holds the box ``inner``
+    return (outer[0] <= inner[0] and outer[1] >= inner[1] and outer[2] <= inner[2]
+            and outer[3] >= inner[3])
+
+
+class _Table(OrderedDict):
+    """One flow's samples, ``key -> (box, u, v, speed)``, with the bytes they hold."""
+
+    nbytes = 0
+
+    def __setitem__(self, key, entry) -> None:
+        if key in self:
+            self.nbytes -= _size(self[key])
+        super().__setitem__(key, entry)
+        self.nbytes += _size(entry)
+
+    def popitem(self, last: bool = True):
+        key, entry = super().popitem(last=last)
+        self.nbytes -= _size(entry)
+        return key, entry
+
+
+def _size(entry) -> int:
+    return entry[1].nbytes + entry[2].nbytes
 
 
 def _shared_put(flow, key, entry) -> None:
-    table = _SHARED.setdefault(flow, OrderedDict())  # (callers check _shareable first)
+    table = _SHARED.setdefault(flow, _Table())  # (callers check _shareable first)
     table[key] = entry
     # the tables of flows no longer referenced have gone with them: count what is here
-    while sum(u.nbytes + v.nbytes for t in _SHARED.values() for u, v, _ in t.values()) > SHARED_BYTES:
+    while sum(t.nbytes for t in _SHARED.values()) > SHARED_BYTES:
         victim = max(_SHARED.values(), key=len)  # the oldest entry of the largest table goes
         victim.popitem(last=False)
 
@@ -99,6 +136,8 @@ class FlowSampler:
 
     The padded arrays follow the kernels' layout: ``u[J, I]`` on the west face of padded cell
     ``(J, I)``, ``v[J, I]`` on its south face, zero on faces touching land or the boundary.
+    A slot holds the faces of the cells in its box (see the module's notes); the faces outside
+    it are never read while the band lies inside the box.
     """
 
     SLOTS = 4
@@ -116,22 +155,26 @@ class FlowSampler:
         vopen[1:-1, :] = water[1:, :] & water[:-1, :]
         self._uopen, self._vopen = uopen, vopen
         # u on the x-faces, v on the y-faces: the same points at every sample
-        self._at_u = flow.sampler(grid.xf[None, :], grid.yc[:, None], ("u",))
-        self._at_v = flow.sampler(grid.xc[None, :], grid.yf[:, None], ("v",))
+        self._samplers: dict[tuple, tuple] = {}  # box -> the flow's samplers of its faces
         NY, NX = ny + 2 * g, nx + 2 * g
         self._shapes = ((NY, NX + 1), (NY + 1, NX))
         # one snapshot a slot, each its own array (the time interpolation streams each
-        # contiguously); a snapshot kept for later solves is kept by reference, never copied
+        # contiguously), written inside the slot's box
         self.stack_u = tuple(np.zeros(self._shapes[0]) for _ in range(self.SLOTS))
         self.stack_v = tuple(np.zeros(self._shapes[1]) for _ in range(self.SLOTS))
         self._slot_key: list[object] = [None] * self.SLOTS
+        self._slot_box: list[tuple] = [(0, 0, 0, 0)] * self.SLOTS
         self._slot_speed = np.zeros(self.SLOTS)
+        self._full = (0, ny, 0, nx)
+        self.need = self._full  # the cells whose faces the kernels read (set by cover())
         self._grid_key = _grid_key(grid)
         self.samples = 0  # fresh samples of the flow
+        self.resampled = 0  # of which knots sampled again because the band outgrew their box
+        self._seen: set = set()
         self.shared = 0  # samples taken from an earlier solve in the same flow and grid
         self.spacing = None  # of the time lattice (mode "lattice")
         self._last: tuple[object, np.ndarray] = (None, np.zeros(0, dtype=np.int64))
-        self._keep = _shareable(flow, self._shapes)  # fresh samples go to the shared table
+        self._keep = _shareable(flow)  # fresh samples go to the shared table
         if flow.steady:
             self.mode = "steady"
         elif flow.time_knots(0.0, 0.0) is not None:
@@ -143,45 +186,84 @@ class FlowSampler:
             self.mode = "every-step"
 
     # ------------------------------------------------------------------ sampling
+    def cover(self, spans: np.ndarray) -> None:
+        """The band is now ``spans`` (padded rows and columns): from here on the slots must hold
+        the faces of its cells. A slot whose box does not is sampled again when next used."""
+        g = GHOST
+        if spans.shape[0] == 0:
+            return
+        need = (int(spans[:, 0].min()) - g, int(spans[:, 0].max()) - g + 1,
+                int(spans[:, 1].min()) - g, int(spans[:, 2].max()) - g)
+        self.need = need
+        for q in range(self.SLOTS):
+            if self._slot_key[q] is not None and not _holds(self._slot_box[q], need):
+                self._slot_key[q] = None
+                self._last = (None, self._last[1])
+
+    def _box(self) -> tuple:
+        # the box a fresh sample covers: the whole grid for the solve's first fresh sample, else
+        # the band's box widened by MARGIN cells and snapped outward to multiples of SNAP
+        if self.samples == 0:
+            return self._full
+        ny, nx = self.grid.ny, self.grid.nx
+        j0, j1, i0, i1 = self.need
+        box = (max((j0 - MARGIN) // SNAP * SNAP, 0), min(-((-j1 - MARGIN) // SNAP) * SNAP, ny),
+               max((i0 - MARGIN) // SNAP * SNAP, 0), min(-((-i1 - MARGIN) // SNAP) * SNAP, nx))
+        # a box of half the grid or more saves too little to be sampled again when outgrown
+        if (box[1] - box[0]) * (box[3] - box[2]) >= 0.5 * nx * ny:
+            return self._full
+        return box
+
+    def _samplers_of(self, box: tuple) -> tuple:
+        at = self._samplers.get(box)
+        if at is None:
+            grid = self.grid
+            j0, j1, i0, i1 = box
+            at = (self.flow.sampler(grid.xf[None, i0:i1 + 1], grid.yc[j0:j1, None], ("u",)),
+                  self.flow.sampler(grid.xc[None, i0:i1], grid.yf[j0:j1 + 1, None], ("v",)))
+            self._samplers[box] = at
+        return at
+
     def _sample(self, slot: int, t: float, key: object) -> None:
         grid, g = self.grid, GHOST
-        ny, nx = grid.ny, grid.nx
         shared = None if self.mode == "every-step" else (self._grid_key, key, self.spacing)
         entry = None if shared is None else _shared_get(self.flow, shared)
-        if entry is not None:
-            uu, vv, speed = entry
-            self._put_slot(slot, uu, vv)
+        if entry is not None and _holds(entry[0], self.need):
+            box, uu, vv, speed = entry
+            j0, j1, i0, i1 = box
+            self.stack_u[slot][g + j0:g + j1, g + i0:g + i1 + 1] = uu
+            self.stack_v[slot][g + j0:g + j1 + 1, g + i0:g + i1] = vv
             self._slot_key[slot] = key
+            self._slot_box[slot] = box
             self._slot_speed[slot] = speed
             self.shared += 1
             return
-        (uu,) = self._at_u(t)
-        (vv,) = self._at_v(t)
-        keep = shared is not None and self._keep
-        if keep:  # fresh arrays: the ones in the slot may be kept for other solves
-            self._put_slot(slot, np.zeros(self._shapes[0]), np.zeros(self._shapes[1]))
-        du = self.stack_u[slot][g : g + ny, g : g + nx + 1]
-        dv = self.stack_v[slot][g : g + ny + 1, g : g + nx]
+        box = self._box()
+        j0, j1, i0, i1 = box
+        at_u, at_v = self._samplers_of(box)
+        (uu,) = at_u(t)
+        (vv,) = at_v(t)
+        du = self.stack_u[slot][g + j0:g + j1, g + i0:g + i1 + 1]
+        dv = self.stack_v[slot][g + j0:g + j1 + 1, g + i0:g + i1]
         speeds = []
-        for name, arr, open_, dst in (("u", uu, self._uopen, du), ("v", vv, self._vopen, dv)):
+        self._slot_key[slot] = None  # a half-written slot holds nothing
+        for name, arr, open_, dst in (("u", uu, self._uopen[j0:j1, i0:i1 + 1], du),
+                                      ("v", vv, self._vopen[j0:j1 + 1, i0:i1], dv)):
             big, j, i = _store(np.asarray(arr, dtype=float), open_, dst)
             if j >= 0:
-                self._slot_key[slot] = None  # a half-written slot holds nothing
-                xs = grid.xf if name == "u" else grid.xc
-                ys = grid.yc if name == "u" else grid.yf
+                xs = grid.xf[i0:] if name == "u" else grid.xc[i0:]
+                ys = grid.yc[j0:] if name == "u" else grid.yf[j0:]
                 raise FlowError.not_finite(name, arr[j, i], xs[i], ys[j], t)
             speeds.append(big)
         self._slot_key[slot] = key
+        self._slot_box[slot] = box
         self._slot_speed[slot] = float(np.hypot(*speeds))
         self.samples += 1
-        if keep:
-            _shared_put(self.flow, shared, (self.stack_u[slot], self.stack_v[slot],
-                                            self._slot_speed[slot]))
-
-    def _put_slot(self, slot: int, u: np.ndarray, v: np.ndarray) -> None:
-        su, sv = list(self.stack_u), list(self.stack_v)
-        su[slot], sv[slot] = u, v
-        self.stack_u, self.stack_v = tuple(su), tuple(sv)
+        if key in self._seen:
+            self.resampled += 1
+        self._seen.add(key)
+        if shared is not None and self._keep:
+            _shared_put(self.flow, shared, (box, du.copy(), dv.copy(), self._slot_speed[slot]))
 
     def _ensure(self, keys_times: list[tuple[object, float]]) -> list[int]:
         wanted = {k for k, _ in keys_times}

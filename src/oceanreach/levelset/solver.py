@@ -155,6 +155,7 @@ def reach(
     goal_blocks = [_goal_block(grid, gpt) for gpt in goals]
 
     sampler = FlowSampler(flow, grid, tolerance=settings.flow_tolerance)
+    sampler.cover(spans)
     uf = np.zeros(sampler.stack_u[0].shape)
     vf = np.zeros(sampler.stack_v[0].shape)
     kind = NORMAL_KIND[settings.normal.name]
@@ -252,6 +253,7 @@ def reach(
                 spans, inband = _band.reinitialise(buffers, cur, water, old, dist, dx, dy, width)
                 edges = _band.edge_cells(spans, inband, water)
                 band_cells = band_size(spans)
+                sampler.cover(spans)
                 rebuilds += 1
 
     finally:
@@ -264,7 +266,8 @@ def reach(
         settings=settings, obstacles=tuple(obstacles), history=history,
         stats={
             "steps": steps, "rebuilds": rebuilds, "active_cell_steps": cell_steps,
-            "flow_samples": sampler.samples, "flow_samples_shared": sampler.shared, "wall_s": wall,
+            "flow_samples": sampler.samples, "flow_resamples": sampler.resampled,
+            "flow_samples_shared": sampler.shared, "wall_s": wall,
             "stop": stop_reason,
             "dt_last": float(dt),
         },

@@ -91,7 +91,8 @@ def test_every_step_mode_samples_once_per_step(routes):
 def test_lattice_mode_samples_the_lattice_nodes_only(routes):
     """With time_scale τ the flow is sampled on the lattice k Δ, Δ = τ (tol / 0.07)^(1/4), and the
     cubic interpolation at a mid-time t uses nodes n − 1 … n + 2, n = floor(t / Δ): the number of
-    samples is the number of distinct nodes over all mid-times. Every step has the same
+    samples is the number of distinct nodes over all mid-times (and the samples taken again when
+    the band outgrew a sample's box, counted apart). Every step has the same
     Δt = cfl h / (F + max_speed) (t_max is far), starting at t0 + τ_disc."""
     grid, out = routes
     res = out["lattice"].info["reach"]
@@ -104,5 +105,5 @@ def test_lattice_mode_samples_the_lattice_nodes_only(routes):
         n = int(np.floor((t + 0.5 * dt) / spacing))
         nodes.update(range(n - 1, n + 3))
         t += dt
-    assert res.stats["flow_samples"] == len(nodes)
+    assert res.stats["flow_samples"] - res.stats["flow_resamples"] == len(nodes)
     assert res.stats["flow_samples"] < res.stats["steps"] / 2

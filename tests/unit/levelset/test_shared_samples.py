@@ -1,10 +1,10 @@
 """Solves in the same flow on the same grid share the flow's face samples, and only then."""
 
 import numpy as np
+import pytest
 import xarray as xr
 
 import oceanreach as orc
-from oceanreach.levelset.kernels import GHOST
 
 
 def _flow():
@@ -45,17 +45,46 @@ def test_the_shared_store_keeps_to_its_size(monkeypatch):
     from oceanreach.levelset import sampling
 
     grid = orc.Grid(x=(0.0, 2.0), y=(0.0, 1.0), shape=(60, 30))
-    g = 2 * GHOST  # a sample is kept as the padded arrays the kernels read
-    one = 8 * ((30 + g) * (61 + g) + (31 + g) * (60 + g))  # the bytes of one sample on this grid
+    # a whole-grid sample (the solve's first) holds the faces of the 60 × 30 cells
+    one = 8 * (30 * 61 + 31 * 60)
     monkeypatch.setattr(sampling, "SHARED_BYTES", 5 * one)
     sampling.clear_shared()
     flow = _flow()
-    orc.reach(flow, grid, start=(0.3, 0.4), speed=0.2, goals=[(1.5, 0.6)])
-    held = sum(len(t) for t in sampling._SHARED.values())
-    assert held == 5
-    del flow
+    res = orc.reach(flow, grid, start=(0.3, 0.4), speed=0.2, goals=[(1.5, 0.6)])
+    table = sampling._SHARED[flow]
+    sizes = [u.nbytes + v.nbytes for _, u, v, _ in table.values()]
+    assert table.nbytes == sum(sizes) <= 5 * one
+    assert len(table) < res.stats["flow_samples"]  # some went out ...
+    assert table.nbytes + max(sizes) > 5 * one  # ... only as many as had to
+    del flow, table, res  # (the result refers to its flow)
     gc.collect()  # a flow gone takes its samples with it, and the next solve may fill the store
     assert not sampling._SHARED
     again = _flow()
     orc.reach(again, grid, start=(0.3, 0.4), speed=0.2, goals=[(1.5, 0.6)])
-    assert sum(len(t) for t in sampling._SHARED.values()) == 5
+    assert 5 * one - max(sizes) < sampling._SHARED[again].nbytes <= 5 * one
+
+
+def test_samples_cover_the_band_box_and_are_taken_again_when_it_outgrows_them():
+    """After the first (whole-grid) sample a sample covers the band's box and a margin; a band
+    rebuilt outside a slot's box has that slot sampled again. The answer is the one of samples
+    of the whole grid, bit for bit."""
+    from oceanreach.levelset import sampling
+
+    grid = orc.Grid(x=(0.0, 2.0), y=(0.0, 1.0), shape=(60, 30))
+    kw = dict(start=(0.3, 0.4), speed=0.2, goals=[(1.5, 0.6)])
+    sampling.clear_shared()
+    boxed = orc.reach(_flow(), grid, **kw)
+    sampling.clear_shared()
+    with pytest.MonkeyPatch.context() as mp:  # boxes tight around the band: often outgrown
+        mp.setattr(sampling, "MARGIN", 1)
+        mp.setattr(sampling, "SNAP", 1)
+        tight = orc.reach(_flow(), grid, **kw)
+    sampling.clear_shared()
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(sampling.FlowSampler, "_box", lambda self: self._full)
+        whole = orc.reach(_flow(), grid, **kw)
+    assert whole.stats["flow_resamples"] == 0
+    assert tight.stats["flow_resamples"] > 0
+    for res in (boxed, tight):
+        np.testing.assert_array_equal(res.arrival, whole.arrival)
+        assert res.goal_times == whole.goal_times

@@ -70,7 +70,8 @@ def test_knots_are_exact_for_a_flow_linear_between_records(both):
     res = knots.info["reach"]
     # the records bracketing the solve, not one sample per step
     used = TIMES[(TIMES >= T0 - 0.1) & (TIMES <= res.t_end + 0.1)]
-    assert res.stats["flow_samples"] <= used.size < every_step.info["reach"].stats["flow_samples"]
+    fresh = res.stats["flow_samples"] - res.stats["flow_resamples"]  # (again: band outgrew a box)
+    assert fresh <= used.size < every_step.info["reach"].stats["flow_samples"]
     assert knots.arrival_time == pytest.approx(every_step.arrival_time, abs=1e-12)
 
 
