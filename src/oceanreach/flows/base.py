@@ -38,6 +38,11 @@ class Flow(ABC):
     steady: bool = False
     #: Shortest time scale of a smooth unsteady flow (same unit as t), or None.
     time_scale: float | None = None
+    #: True when sampling costs the same per point whatever the points' layout (a gridded
+    #: flow); the solver then samples only the faces near the front. False (the default) for
+    #: flows evaluated far more cheaply on a grid's rows and columns (broadcast), which it
+    #: samples on boxes around the front.
+    samples_by_point: bool = False
 
     @abstractmethod
     def velocity(self, x, y, t: float) -> tuple[np.ndarray, np.ndarray]:

@@ -187,6 +187,8 @@ class GriddedFlow(Flow):
         coordinate, whose values are used as they are.
     """
 
+    samples_by_point = True  # (interpolation costs the same per point on a grid or off it)
+
     def __init__(self, ds, *, u="u", v="v", x="x", y="y", time="time") -> None:
         if not isinstance(ds, xr.Dataset):
             raise InvalidInput(f"GriddedFlow(ds={type(ds).__name__}): ds must be an xarray.Dataset")
@@ -283,14 +285,21 @@ class GriddedFlow(Flow):
             return self._records[k]
         comps = []
         for da in (self._u, self._v):
-            if self._ti is not None:
-                da = da.isel({self._names["time"]: int(self._ti[k])})
-            a = np.asarray(da.values, dtype=float)
-            comps.append(a[self._yi][:, self._xi])
+            data = da.data
+            if isinstance(data, np.ndarray):  # in memory: index the array itself
+                a = data[int(self._ti[k])] if self._ti is not None else data
+            else:  # lazy (dask, an open file): load this record only
+                if self._ti is not None:
+                    da = da.isel({self._names["time"]: int(self._ti[k])})
+                a = da.values
+            comps.append(np.asarray(a, dtype=float)[self._yi][:, self._xi])
         sea = np.isfinite(comps[0]) & np.isfinite(comps[1])
-        if not sea.all():
-            comps = [np.where(sea, c, 0.0) for c in comps] + [sea.astype(float)]
-        rec = np.stack(comps)
+        land = not sea.all()
+        rec = np.empty((3 if land else 2, *sea.shape))
+        rec[0], rec[1] = comps
+        if land:
+            rec[:2, ~sea] = 0.0
+            rec[2] = sea
         self._records[k] = rec
         while len(self._records) > 2 and len(self._records) * rec.nbytes > _CACHE_BYTES:
             self._records.popitem(last=False)

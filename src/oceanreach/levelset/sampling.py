@@ -12,11 +12,14 @@ flows cost O(nx + ny) transcendental calls) and interpolated in time inside the 
   ``(9/16) Δ⁴ |∂⁴V/∂t⁴| / 24`` stays below ``tolerance · max|V|`` when ``|∂⁴V/∂t⁴| ≲ 3|V|/τ⁴``;
 * any other flow: a fresh sample at every step's mid-time.
 
-A sample covers a box of the grid around the band, not the whole grid: the band's bounding box
-widened by ``MARGIN`` cells, so that the band still fits after most rebuilds (the solver tells
-the sampler each new band with :meth:`FlowSampler.cover`; a slot whose box does not hold it is
-sampled again). Only the first sample of a solve covers the whole grid: it checks the current
-for missing values in the water once, wherever the front may go later.
+A sample covers the faces near the band, not the whole grid: the cells within ``MARGIN`` cells
+of the band (flows that cost the same per point whatever the points' layout, such as gridded
+forecasts: :attr:`Flow.samples_by_point`), or the band's bounding box widened by ``MARGIN``
+(flows evaluated row by column, whose cost on a box is far below that on its points one by
+one). Either way the band still fits after most rebuilds: the solver tells the sampler each new
+band with :meth:`FlowSampler.cover`, and a slot that does not hold it is sampled again. Only the
+first sample of a solve covers the whole grid: it checks the current for missing values in the
+water once, wherever the front may go later.
 """
 
 from __future__ import annotations
@@ -65,6 +68,44 @@ def _store(values, open_, dst):  # pragma: no cover - compiled
     return big, -1, -1
 
 
+@nb.njit(cache=True, nogil=True)
+def _scatter(values, J, I, dst):  # pragma: no cover - compiled
+    # dst[J[k], I[k]] = values[k]; returns (max |value|, k of a non-finite value or -1)
+    big = 0.0
+    for k in range(values.size):
+        a = values[k]
+        if not np.isfinite(a):
+            return big, k
+        dst[J[k], I[k]] = a
+        big = max(big, abs(a))
+    return big, -1
+
+
+@nb.njit(cache=True, nogil=True)
+def _dilate(spans, margin, mask):  # pragma: no cover - compiled
+    # mask |= the cells within ``margin`` cells (a square) of the spans' cells, inside mask
+    NY, NX = mask.shape
+    for k in range(spans.shape[0]):
+        J = spans[k, 0]
+        a = max(spans[k, 1] - margin, 0)
+        b = min(spans[k, 2] + margin, NX)
+        for r in range(max(J - margin, 0), min(J + margin + 1, NY)):
+            row = mask[r]
+            for i in range(a, b):
+                row[i] = True
+
+
+@nb.njit(cache=True, nogil=True)
+def _inside(spans, mask):  # pragma: no cover - compiled
+    # whether every cell of the spans is in the mask
+    for k in range(spans.shape[0]):
+        row = mask[spans[k, 0]]
+        for i in range(spans[k, 1], spans[k, 2]):
+            if not row[i]:
+                return False
+    return True
+
+
 def clear_shared() -> None:
     """Forget the face samples shared between solves (benchmarks time each solve cold)."""
     _SHARED.clear()
@@ -99,6 +140,55 @@ def _holds(outer, inner) -> bool:
     # whether the box ``outer`` = (j0, j1, i0, i1) of cells holds the box ``inner``
     return (outer[0] <= inner[0] and outer[1] >= inner[1] and outer[2] <= inner[2]
             and outer[3] >= inner[3])
+
+
+class _Points:
+    """The open faces of the cells within a margin of a band: their padded indices, and the
+    flow's samplers at them."""
+
+    def __init__(self, flow, grid: Grid, spans: np.ndarray, uopen: np.ndarray,
+                 vopen: np.ndarray) -> None:
+        g = GHOST
+        ny, nx = grid.ny, grid.nx
+        mask = np.zeros((ny + 2 * g, nx + 2 * g), dtype=bool)
+        _dilate(spans, MARGIN, mask)
+        mask[:g] = mask[-g:] = False
+        mask[:, :g] = mask[:, -g:] = False
+        self.mask = mask
+        cells = mask[g:-g, g:-g]
+        # the west and east faces of the cells (u), their south and north faces (v)
+        uf = np.zeros((ny, nx + 1), dtype=bool)
+        uf[:, :-1] |= cells
+        uf[:, 1:] |= cells
+        vf = np.zeros((ny + 1, nx), dtype=bool)
+        vf[:-1] |= cells
+        vf[1:] |= cells
+        ju, iu = np.nonzero(uf & uopen)
+        jv, iv = np.nonzero(vf & vopen)
+        self.u_index = (ju + g, iu + g)
+        self.v_index = (jv + g, iv + g)
+        self.size = ju.size + jv.size
+        self.at_u = flow.sampler(grid.xf[iu], grid.yc[ju], ("u",))
+        self.at_v = flow.sampler(grid.xc[iv], grid.yf[jv], ("v",))
+        self._xy = ((grid.xf[iu], grid.yc[ju]), (grid.xc[iv], grid.yf[jv]))
+
+    def holds(self, spans: np.ndarray) -> bool:
+        return _inside(spans, self.mask)
+
+    def write(self, name: str, values: np.ndarray, dst: np.ndarray, t: float) -> float:
+        J, I = self.u_index if name == "u" else self.v_index
+        big, k = _scatter(values, J, I, dst)
+        if k >= 0:
+            xs, ys = self._xy[0 if name == "u" else 1]
+            raise FlowError.not_finite(name, values[k], xs[k], ys[k], t)
+        return big
+
+
+def _covers(region, spans: np.ndarray, need: tuple) -> bool:
+    # whether a sample's region (a box, or _Points) holds the band
+    if isinstance(region, _Points):
+        return region.holds(spans)
+    return _holds(region, need)
 
 
 class _Table(OrderedDict):
@@ -166,7 +256,10 @@ class FlowSampler:
         self._slot_box: list[tuple] = [(0, 0, 0, 0)] * self.SLOTS
         self._slot_speed = np.zeros(self.SLOTS)
         self._full = (0, ny, 0, nx)
-        self.need = self._full  # the cells whose faces the kernels read (set by cover())
+        self.need = self._full  # the cells whose faces the kernels read (set by cover()) ...
+        self._spans = None  # ... and the band itself
+        self._points: _Points | None = None  # the region of the latest samples by point
+        self._by_point = bool(getattr(flow, "samples_by_point", False))
         self._grid_key = _grid_key(grid)
         self.samples = 0  # fresh samples of the flow
         self.resampled = 0  # of which knots sampled again because the band outgrew their box
@@ -195,17 +288,28 @@ class FlowSampler:
         need = (int(spans[:, 0].min()) - g, int(spans[:, 0].max()) - g + 1,
                 int(spans[:, 1].min()) - g, int(spans[:, 2].max()) - g)
         self.need = need
+        self._spans = spans
         for q in range(self.SLOTS):
-            if self._slot_key[q] is not None and not _holds(self._slot_box[q], need):
+            if self._slot_key[q] is not None and not _covers(self._slot_box[q], spans, need):
                 self._slot_key[q] = None
                 self._last = (None, self._last[1])
 
-    def _box(self) -> tuple:
-        # the box a fresh sample covers: the whole grid for the solve's first fresh sample, else
-        # the band's box widened by MARGIN cells and snapped outward to multiples of SNAP
+    def _box(self):
+        # the region a fresh sample covers: the whole grid for the solve's first fresh sample,
+        # else the faces within MARGIN cells of the band (flows sampled by point), or the band's
+        # box widened by MARGIN cells and snapped outward to multiples of SNAP
         if self.samples == 0:
             return self._full
         ny, nx = self.grid.ny, self.grid.nx
+        if self._by_point and self._spans is not None:
+            pts = self._points
+            if pts is None or not pts.holds(self._spans):
+                pts = _Points(self.flow, self.grid, self._spans, self._uopen, self._vopen)
+            # half the faces or more: the whole grid, which is never outgrown
+            if pts.size >= 0.5 * (self._uopen.size + self._vopen.size):
+                return self._full
+            self._points = pts
+            return pts
         j0, j1, i0, i1 = self.need
         box = (max((j0 - MARGIN) // SNAP * SNAP, 0), min(-((-j1 - MARGIN) // SNAP) * SNAP, ny),
                max((i0 - MARGIN) // SNAP * SNAP, 0), min(-((-i1 - MARGIN) // SNAP) * SNAP, nx))
@@ -225,45 +329,64 @@ class FlowSampler:
         return at
 
     def _sample(self, slot: int, t: float, key: object) -> None:
-        grid, g = self.grid, GHOST
         shared = None if self.mode == "every-step" else (self._grid_key, key, self.spacing)
         entry = None if shared is None else _shared_get(self.flow, shared)
-        if entry is not None and _holds(entry[0], self.need):
-            box, uu, vv, speed = entry
-            j0, j1, i0, i1 = box
-            self.stack_u[slot][g + j0:g + j1, g + i0:g + i1 + 1] = uu
-            self.stack_v[slot][g + j0:g + j1 + 1, g + i0:g + i1] = vv
+        if entry is not None and (self._spans is None or _covers(entry[0], self._spans, self.need)):
+            region, uu, vv, speed = entry
+            self._write(slot, region, uu, vv, t)
             self._slot_key[slot] = key
-            self._slot_box[slot] = box
+            self._slot_box[slot] = region
             self._slot_speed[slot] = speed
             self.shared += 1
             return
-        box = self._box()
-        j0, j1, i0, i1 = box
-        at_u, at_v = self._samplers_of(box)
-        (uu,) = at_u(t)
-        (vv,) = at_v(t)
-        du = self.stack_u[slot][g + j0:g + j1, g + i0:g + i1 + 1]
-        dv = self.stack_v[slot][g + j0:g + j1 + 1, g + i0:g + i1]
-        speeds = []
+        region = self._box()
+        if isinstance(region, _Points):
+            (uu,) = region.at_u(t)
+            (vv,) = region.at_v(t)
+        else:
+            at_u, at_v = self._samplers_of(region)
+            (uu,) = at_u(t)
+            (vv,) = at_v(t)
+        uu = np.asarray(uu, dtype=float)
+        vv = np.asarray(vv, dtype=float)
         self._slot_key[slot] = None  # a half-written slot holds nothing
-        for name, arr, open_, dst in (("u", uu, self._uopen[j0:j1, i0:i1 + 1], du),
-                                      ("v", vv, self._vopen[j0:j1 + 1, i0:i1], dv)):
-            big, j, i = _store(np.asarray(arr, dtype=float), open_, dst)
-            if j >= 0:
-                xs = grid.xf[i0:] if name == "u" else grid.xc[i0:]
-                ys = grid.yc[j0:] if name == "u" else grid.yf[j0:]
-                raise FlowError.not_finite(name, arr[j, i], xs[i], ys[j], t)
-            speeds.append(big)
+        speed = self._write(slot, region, uu, vv, t)
         self._slot_key[slot] = key
-        self._slot_box[slot] = box
-        self._slot_speed[slot] = float(np.hypot(*speeds))
+        self._slot_box[slot] = region
+        self._slot_speed[slot] = speed
         self.samples += 1
         if key in self._seen:
             self.resampled += 1
         self._seen.add(key)
         if shared is not None and self._keep:
-            _shared_put(self.flow, shared, (box, du.copy(), dv.copy(), self._slot_speed[slot]))
+            if not isinstance(region, _Points):  # the open faces' values, zero on the others
+                j0, j1, i0, i1 = region
+                g = GHOST
+                uu = self.stack_u[slot][g + j0:g + j1, g + i0:g + i1 + 1].copy()
+                vv = self.stack_v[slot][g + j0:g + j1 + 1, g + i0:g + i1].copy()
+            _shared_put(self.flow, shared, (region, uu, vv, speed))
+
+    def _write(self, slot: int, region, uu: np.ndarray, vv: np.ndarray, t: float) -> float:
+        # the sampled values into the slot (a box: zero on closed faces); returns the largest
+        # speed, or raises FlowError at a missing value on an open face
+        if isinstance(region, _Points):
+            big_u = region.write("u", uu, self.stack_u[slot], t)
+            big_v = region.write("v", vv, self.stack_v[slot], t)
+            return float(np.hypot(big_u, big_v))
+        grid, g = self.grid, GHOST
+        j0, j1, i0, i1 = region
+        du = self.stack_u[slot][g + j0:g + j1, g + i0:g + i1 + 1]
+        dv = self.stack_v[slot][g + j0:g + j1 + 1, g + i0:g + i1]
+        speeds = []
+        for name, arr, open_, dst in (("u", uu, self._uopen[j0:j1, i0:i1 + 1], du),
+                                      ("v", vv, self._vopen[j0:j1 + 1, i0:i1], dv)):
+            big, j, i = _store(arr, open_, dst)
+            if j >= 0:
+                xs = grid.xf[i0:] if name == "u" else grid.xc[i0:]
+                ys = grid.yc[j0:] if name == "u" else grid.yf[j0:]
+                raise FlowError.not_finite(name, arr[j, i], xs[i], ys[j], t)
+            speeds.append(big)
+        return float(np.hypot(*speeds))
 
     def _ensure(self, keys_times: list[tuple[object, float]]) -> list[int]:
         wanted = {k for k, _ in keys_times}

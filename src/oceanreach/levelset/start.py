@@ -73,17 +73,10 @@ class StartFront:
         """First arrival time at points inside the set: the root of the signed distance to the
         front, interpolated in time by a cubic through four consecutive ray fronts."""
         pts = np.stack([np.asarray(x, dtype=float).ravel(), np.asarray(y, dtype=float).ravel()], 1)
-        n = self.times.size - 1
-        D = np.empty((n + 1, pts.shape[0]))
-        D[0] = np.hypot(*(pts - np.asarray(self.start)).T)  # the point front at t0
-        for j in range(1, n + 1):
-            D[j] = signed_distance(self.xs[j], pts)
-        j = np.argmax(D <= 0.0, axis=0)  # first front that holds the point
-        j = np.where((D <= 0.0).any(axis=0), np.maximum(j, 1), n)
-        lo = np.clip(j - 2, 0, n - 3)
-        nodes = lo[None, :] + np.arange(4)[:, None]
+        nodes = np.empty((4, pts.shape[0]), dtype=np.int64)
+        dn = np.empty((4, pts.shape[0]))
+        j = _bracket_fronts(self.xs, np.asarray(self.start, dtype=float), pts, nodes, dn)
         tn = self.times[nodes]
-        dn = np.take_along_axis(D, nodes, axis=0)
 
         def cubic(t):
             out = np.zeros_like(t)
@@ -326,13 +319,8 @@ def _menger(ax, ay, bx, by, cx, cy):
 
 
 @nb.njit(cache=True, fastmath=FASTMATH)
-def signed_distance(poly, pts):
-    """Signed distance of points to the smooth closed curve through the vertices of a
-    counter-clockwise polygon (negative inside; even–odd rule).
-
-    The distance to a chord is corrected by the sagitta of the arc through its end points,
-    ``κ l² t (1 − t) / 2`` with κ from the neighbouring vertices, so the error falls from
-    O(κ l²) to O(κ³ l⁴)."""
+def _curvatures(poly):
+    # the curvature at each chord (k, k+1): the mean of the circles through its neighbours
     M = poly.shape[0]
     kap = np.empty(M)
     for k in range(M):
@@ -342,43 +330,93 @@ def signed_distance(poly, pts):
         d = poly[(k + 2) % M]
         kap[k] = 0.5 * (_menger(a[0], a[1], b[0], b[1], c[0], c[1])
                         + _menger(b[0], b[1], c[0], c[1], d[0], d[1]))
+    return kap
+
+
+@nb.njit(cache=True, fastmath=FASTMATH)
+def _distance_one(poly, kap, px, py):
+    # signed_distance of one point
+    M = poly.shape[0]
+    best = np.inf
+    best_t = 0.0
+    best_k = 0
+    inside = False
+    for k in range(M):
+        ax = poly[k, 0]
+        ay = poly[k, 1]
+        bx = poly[(k + 1) % M, 0]
+        by = poly[(k + 1) % M, 1]
+        ex = bx - ax
+        ey = by - ay
+        ll = ex * ex + ey * ey
+        t = 0.0
+        if ll > 0.0:
+            t = min(max(((px - ax) * ex + (py - ay) * ey) / ll, 0.0), 1.0)
+        qx = ax + t * ex - px
+        qy = ay + t * ey - py
+        d = qx * qx + qy * qy
+        if d < best:
+            best = d
+            best_t = t
+            best_k = k
+        if (ay > py) != (by > py):
+            xc = ax + (py - ay) * ex / (by - ay)
+            if px < xc:
+                inside = not inside
+    k = best_k
+    ex = poly[(k + 1) % M, 0] - poly[k, 0]
+    ey = poly[(k + 1) % M, 1] - poly[k, 1]
+    sag = 0.5 * kap[k] * (ex * ex + ey * ey) * best_t * (1.0 - best_t)
+    d = -np.sqrt(best) if inside else np.sqrt(best)
+    return d - sag
+
+
+@nb.njit(cache=True, fastmath=FASTMATH)
+def signed_distance(poly, pts):
+    """Signed distance of points to the smooth closed curve through the vertices of a
+    counter-clockwise polygon (negative inside; even–odd rule).
+
+    The distance to a chord is corrected by the sagitta of the arc through its end points,
+    ``κ l² t (1 − t) / 2`` with κ from the neighbouring vertices, so the error falls from
+    O(κ l²) to O(κ³ l⁴)."""
+    kap = _curvatures(poly)
     out = np.empty(pts.shape[0])
+    for q in range(pts.shape[0]):
+        out[q] = _distance_one(poly, kap, pts[q, 0], pts[q, 1])
+    return out
+
+
+@nb.njit(cache=True, fastmath=FASTMATH)
+def _bracket_fronts(xs, start, pts, nodes, dn):
+    """For each point, the first stored front that holds it (j ≥ 1; n when none does), by
+    bisection (the fronts are nested, so the signed distance falls with j), and the signed
+    distances ``dn`` to the four fronts ``nodes`` (j − 2 … j + 1, kept inside 0 … n)."""
+    n = xs.shape[0] - 1
+    kaps = np.empty((n + 1, xs.shape[1]))
+    for j in range(1, n + 1):
+        kaps[j] = _curvatures(xs[j])
+    first = np.empty(pts.shape[0], dtype=np.int64)
     for q in range(pts.shape[0]):
         px = pts[q, 0]
         py = pts[q, 1]
-        best = np.inf
-        best_t = 0.0
-        best_k = 0
-        inside = False
-        for k in range(M):
-            ax = poly[k, 0]
-            ay = poly[k, 1]
-            bx = poly[(k + 1) % M, 0]
-            by = poly[(k + 1) % M, 1]
-            ex = bx - ax
-            ey = by - ay
-            ll = ex * ex + ey * ey
-            t = 0.0
-            if ll > 0.0:
-                t = min(max(((px - ax) * ex + (py - ay) * ey) / ll, 0.0), 1.0)
-            qx = ax + t * ex - px
-            qy = ay + t * ey - py
-            d = qx * qx + qy * qy
-            if d < best:
-                best = d
-                best_t = t
-                best_k = k
-            if (ay > py) != (by > py):
-                xc = ax + (py - ay) * ex / (by - ay)
-                if px < xc:
-                    inside = not inside
-        k = best_k
-        ex = poly[(k + 1) % M, 0] - poly[k, 0]
-        ey = poly[(k + 1) % M, 1] - poly[k, 1]
-        sag = 0.5 * kap[k] * (ex * ex + ey * ey) * best_t * (1.0 - best_t)
-        d = -np.sqrt(best) if inside else np.sqrt(best)
-        out[q] = d - sag
-    return out
+        lo = 0  # D(lo) > 0 (the point start's front is the start itself)
+        hi = n + 1  # D(hi) <= 0, n + 1 standing for "no front"
+        while hi - lo > 1:
+            mid = (lo + hi) // 2
+            if _distance_one(xs[mid], kaps[mid], px, py) <= 0.0:
+                hi = mid
+            else:
+                lo = mid
+        j = min(hi, n)
+        first[q] = j
+        a = min(max(j - 2, 0), n - 3)
+        for m in range(4):
+            nodes[m, q] = a + m
+            if a + m == 0:
+                dn[m, q] = np.hypot(px - start[0], py - start[1])
+            else:
+                dn[m, q] = _distance_one(xs[a + m], kaps[a + m], px, py)
+    return first
 
 
 def initial_phi(front: StartFront, grid: Grid, width: float) -> np.ndarray:
