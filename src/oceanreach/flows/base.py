@@ -64,6 +64,12 @@ class Flow(ABC):
         pick = _components(components)
         return lambda t: tuple(self.velocity(x, y, t)[q] for q in pick)
 
+    def velocity_at(self, x: float, y: float, t: float) -> tuple[float, float]:
+        """:meth:`velocity` at one point, as two floats (the backtracking asks for it point by
+        point; a flow may answer faster than through arrays)."""
+        u, v = self.velocity(np.array([float(x)]), np.array([float(y)]), t)
+        return float(np.ravel(u)[0]), float(np.ravel(v)[0])
+
     def max_speed(self, t0: float, t1: float) -> float | None:
         """An upper bound of ``|V|`` over the domain for ``t0 <= t <= t1``, or None if unknown."""
         return None

@@ -233,6 +233,7 @@ class GriddedFlow(Flow):
         self.steady = self._tc.size <= 1
         self._records: OrderedDict[int, np.ndarray] = OrderedDict()
         self._speeds: dict[int, float] = {}
+        self._last_bracket = None  # (t, [(record, weight)]) of the latest point asked for
 
     @staticmethod
     def _coord(ds, name, what):
@@ -373,18 +374,27 @@ class GriddedFlow(Flow):
 
     def _at_point(self, x: float, y: float, t: float):
         # velocity() at one point (the backtracking's many calls): the same arithmetic, without
-        # the arrays
+        # the arrays; the records of the latest time are kept (a Runge–Kutta step asks for the
+        # same time twice, and the route's points for the same times as the step before)
         (x0, x1), (y0, y1) = self._bounds
         if not (x0 <= x <= x1 and y0 <= y <= y1):
             self.sampler(np.array([x]), np.array([y]))  # raises the extent error
         ix, fx = self._xa.locate_one(x)
         iy, fy = self._ya.locate_one(y)
+        last = self._last_bracket
+        if last is None or last[0] != t:
+            last = (t, [(self._record(k), w) for k, w in self._bracket(t)])
+            self._last_bracket = last
         u = v = 0.0
-        for k, w in self._bracket(t):
-            du, dv = _bilinear_point(self._record(k), iy, fy, ix, fx, w)
+        for rec, w in last[1]:
+            du, dv = _bilinear_point(rec, iy, fy, ix, fx, w)
             u += du
             v += dv
         return np.float64(u), np.float64(v)
+
+    def velocity_at(self, x: float, y: float, t: float) -> tuple[float, float]:
+        u, v = self._at_point(float(x), float(y), t)
+        return float(u), float(v)
 
     def sampler(self, x, y, components: tuple[str, ...] = ("u", "v")):
         """The velocity at fixed points ``(x, y)`` as a function of time: ``at(t)`` returns the

@@ -31,6 +31,9 @@ class ReachResult:
     obstacles: tuple = ()  # the obstacles the front avoided
     history: object = None  # φ(x, t) snapshots (levelset.history.History) among moving obstacles
     stats: dict = field(default_factory=dict)
+    #: fields derived from ``arrival`` for the backtracking, kept for the next route from the
+    #: same solve (:func:`oceanreach.planning.backtrack.backtrack`)
+    derived: dict = field(default_factory=dict, repr=False)
 
     @property
     def arrival_time(self):

@@ -317,10 +317,14 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
     t_disc = disc.t0 + disc.tau
     vmax = flow.max_speed(result.t0, arrival_time) or 0.0
     arrival = result.arrival
-    if not levels:
-        arrival = causal(arrival, grid, F + vmax, t_disc)
-        gx, gy = _axis_gradient(arrival, 1, grid.dx), _axis_gradient(arrival, 0, grid.dy)
-        field = _Untimed(_Field(grid, arrival, gx, gy))
+    if not levels and arrival_time > t_disc:
+        # the causal field and its gradients, once per solve and speed bound
+        key = ("causal", F + vmax)
+        if key not in result.derived:
+            T = causal(arrival, grid, F + vmax, t_disc)
+            gx, gy = _axis_gradient(T, 1, grid.dx), _axis_gradient(T, 0, grid.dy)
+            result.derived[key] = (T, _Untimed(_Field(grid, T, gx, gy)))
+        arrival, field = result.derived[key]
     if step is None:
         step = 0.5 * min(grid.dx, grid.dy) / (F + vmax)
 
@@ -328,8 +332,7 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
         # (an intermediate Runge–Kutta point may stray past a wall: take the wall's current)
         x = min(max(p[0], grid.x[0]), grid.x[1])
         y = min(max(p[1], grid.y[0]), grid.y[1])
-        u, v = flow.velocity(np.array([x]), np.array([y]), t)
-        return np.array([float(u[0]), float(v[0])])
+        return np.array(flow.velocity_at(x, y, t))
 
     def normal(p, s, fallback):
         _, ax, ay = field(p[0], p[1], s)

@@ -340,3 +340,21 @@ def test_one_point_gives_the_value_of_many(flow_of):
     assert np.isnan(flow.velocity(px, py, lo)[0]).any() == (flow_of is land_flow)
     with pytest.raises(FlowError, match=r"point \(x=.*\) is outside the flow's extent"):
         flow.velocity(x1 + 1.0, y0, lo)
+
+
+@pytest.mark.parametrize("flow_of", [lambda: GriddedFlow(make_ds()), land_flow])
+def test_velocity_at_one_point_alternating_times(flow_of):
+    # velocity_at keeps the records of the latest time asked for: points asked for at
+    # alternating times get the values of the array evaluation at each time, bit for bit
+    flow = flow_of()
+    (x0, x1), (y0, y1) = flow.extent
+    rng = np.random.default_rng(11)
+    px, py = rng.uniform(x0, x1, 200), rng.uniform(y0, y1, 200)
+    lo, hi = flow.time_span() if not flow.steady else (0.0, 1.0)
+    times = [lo, hi, 0.3 * lo + 0.7 * hi, 0.3 * lo + 0.7 * hi, 0.9 * lo + 0.1 * hi]
+    many = [flow.velocity(px, py, t) for t in times]
+    for k in range(px.size):
+        q = k % len(times)
+        u, v = flow.velocity_at(px[k], py[k], times[q])
+        assert type(u) is float and type(v) is float
+        np.testing.assert_array_equal([u, v], [many[q][0][k], many[q][1][k]])

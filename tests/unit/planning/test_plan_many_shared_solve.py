@@ -53,3 +53,20 @@ def test_shared_field_extends_each_single_field(shared_and_single):
         np.testing.assert_allclose(big[known], small[known], rtol=1e-12, atol=0)
     # the shared solve ran until the last goal: it knows at least as many cells as any single one
     assert np.isfinite(big).sum() >= max(np.isfinite(r.info["reach"].arrival).sum() for r in single)
+
+
+def test_routes_of_one_solve_share_its_backtracking_field(shared_and_single):
+    """The causal arrival-time field and its gradients are derived once per solve (and speed
+    bound) and serve every route backtracked from it: the same routes as from a fresh copy."""
+    from dataclasses import replace
+
+    from oceanreach.planning.backtrack import backtrack
+
+    shared, _ = shared_and_single
+    res = shared[0].info["reach"]
+    assert list(res.derived) == [("causal", F + FLOW.max_speed(res.t0, res.t_end))]
+    for route in shared:
+        fresh = replace(res, derived={})
+        again = backtrack(fresh, route.goal, route.arrival_time)
+        np.testing.assert_array_equal(again.xy, route.xy)
+        np.testing.assert_array_equal(again.heading, route.heading)
