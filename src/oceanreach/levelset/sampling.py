@@ -46,7 +46,7 @@ _SHARED: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 SHARED_BYTES = 256 * 2**20
 #: Cells a sample's box reaches beyond the band's bounding box, and the step its edges snap to
 #: (boxes repeat from solve to solve, and between the rebuilds of one).
-MARGIN = 8
+MARGIN = 16
 SNAP = 16
 
 

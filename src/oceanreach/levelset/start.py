@@ -77,27 +77,8 @@ class StartFront:
         dn = np.empty((4, pts.shape[0]))
         j = _bracket_fronts(self.xs, np.asarray(self.start, dtype=float), pts, nodes, dn)
         tn = self.times[nodes]
-
-        def cubic(t):
-            out = np.zeros_like(t)
-            for a in range(4):
-                w = np.ones_like(t)
-                for b in range(4):
-                    if b != a:
-                        w *= (t - tn[b]) / (tn[a] - tn[b])
-                out += w * dn[a]
-            return out
-
         ta, tb = self.times[j - 1], self.times[j]
-        fa = cubic(ta)
-        for _ in range(60):  # bisection on the bracket [t_{j-1}, t_j]
-            tm = 0.5 * (ta + tb)
-            fm = cubic(tm)
-            left = np.sign(fm) == np.sign(fa)
-            ta = np.where(left, tm, ta)
-            fa = np.where(left, fm, fa)
-            tb = np.where(left, tb, tm)
-        return (0.5 * (ta + tb)).reshape(np.shape(x))
+        return _cubic_roots(tn, dn, ta, tb).reshape(np.shape(x))
 
     def track_until(self, point, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The ray that reaches ``point`` at time ``t`` (``t0 < t <= t0 + tau``: a point the
@@ -383,6 +364,37 @@ def signed_distance(poly, pts):
     out = np.empty(pts.shape[0])
     for q in range(pts.shape[0]):
         out[q] = _distance_one(poly, kap, pts[q, 0], pts[q, 1])
+    return out
+
+
+@nb.njit(cache=True)
+def _cubic_roots(tn, dn, ta, tb):
+    """For each point q, the root in ``[ta[q], tb[q]]`` of the cubic through ``(tn[:, q],
+    dn[:, q])`` (Lagrange form), by 60 bisections (to round-off)."""
+    out = np.empty(ta.size)
+    for q in range(ta.size):
+        a, b = ta[q], tb[q]
+        fa = _lagrange(tn[:, q], dn[:, q], a)
+        for _ in range(60):
+            m = 0.5 * (a + b)
+            fm = _lagrange(tn[:, q], dn[:, q], m)
+            if np.sign(fm) == np.sign(fa):
+                a, fa = m, fm
+            else:
+                b = m
+        out[q] = 0.5 * (a + b)
+    return out
+
+
+@nb.njit(cache=True)
+def _lagrange(tn, dn, t):
+    out = 0.0
+    for a in range(4):
+        w = 1.0
+        for b in range(4):
+            if b != a:
+                w *= (t - tn[b]) / (tn[a] - tn[b])
+        out += w * dn[a]
     return out
 
 
