@@ -169,3 +169,8 @@ def test_animation_gif_always_and_mp4_with_ffmpeg(tmp_path):
     assert (out / "routes.gif").read_bytes()[:6] == b"GIF89a"
     assert (out / "routes.mp4").read_bytes()[4:8] == b"ftyp"  # an ISO media file
     assert not (out / "plan.png").exists()
+    from PIL import Image
+
+    with Image.open(out / "routes.gif") as gif:  # both files from the same frames, drawn once
+        assert gif.n_frames == 4
+    assert not list(out.glob(".*partial*"))

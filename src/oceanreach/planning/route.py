@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -73,11 +74,14 @@ class Route:
     def y(self) -> np.ndarray:
         return self.xy[:, 1]
 
+    @cached_property
+    def _unit_heading(self) -> tuple[np.ndarray, np.ndarray]:
+        return np.cos(self.heading), np.sin(self.heading)
+
     def heading_at(self, t) -> np.ndarray:
         """Heading at times ``t`` (interpolating the unit heading vector linearly)."""
-        c = np.interp(t, self.t, np.cos(self.heading))
-        s = np.interp(t, self.t, np.sin(self.heading))
-        return np.arctan2(s, c)
+        cos, sin = self._unit_heading
+        return np.arctan2(np.interp(t, self.t, sin), np.interp(t, self.t, cos))
 
     def position_at(self, t) -> np.ndarray:
         """Position at times ``t`` (linear between stored points), shape (..., 2)."""

@@ -22,8 +22,8 @@ def simulate(route: Route, flow: Flow, *, rtol: float = 1e-9) -> tuple[np.ndarra
 
     def rhs(t, q):
         h = route.heading_at(t)
-        u, v = flow.velocity(np.array([q[0]]), np.array([q[1]]), t)
-        return [route.speed * np.cos(h) + float(u[0]), route.speed * np.sin(h) + float(v[0])]
+        u, v = flow.velocity_at(q[0], q[1], t)
+        return [route.speed * np.cos(h) + u, route.speed * np.sin(h) + v]
 
     sol = solve_ivp(rhs, (route.t[0], route.t[-1]), list(route.start), method="DOP853",
                     t_eval=route.t, rtol=rtol, atol=rtol * scale, max_step=np.inf)

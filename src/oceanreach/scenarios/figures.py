@@ -95,11 +95,10 @@ def draw(folder: Path, problem, *, plans: dict) -> list[Path]:
             t0 = min(r.t0 for r in routes)
             t1 = max(r.arrival_time for r in routes)
             fronts = [s["result"] for s in plans["solves"] if not s["label"].endswith("-blind")]
-            for suffix in (".gif", ".mp4") if _ffmpeg() else (".gif",):
-                path = save_animation(out / f"routes{suffix}", flow, grid, routes, obs, t0, t1,
-                                      blind=blind or None, frames=spec.outputs.frames, fps=spec.outputs.fps,
+            paths = [out / f"routes{suffix}" for suffix in ((".gif", ".mp4") if _ffmpeg() else (".gif",))]
+            written += save_animation(paths, flow, grid, routes, obs, t0, t1, blind=blind or None,
+                                      frames=spec.outputs.frames, fps=spec.outputs.fps,
                                       title=f"{spec.name}: fronts and vehicles", fronts=fronts, geo=geo)
-                written.append(path)
     return written
 
 

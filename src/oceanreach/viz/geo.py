@@ -126,11 +126,15 @@ def plot_coastline(coastline, projection=None, ax=None, *, facecolor=LAND_COLOR,
     xlim, ylim, auto = ax.get_xlim(), ax.get_ylim(), ax.get_autoscale_on()
     patch = PathPatch(path, facecolor=facecolor, edgecolor=edgecolor, linewidth=linewidth, zorder=2.5,
                       gid=COASTLINE_GID)
-    ax.add_patch(patch)
+    # (add_patch would walk every segment of every coast for the data limits: a second for the
+    # GSHHG polygons of an archipelago; the polygons' vertices give the same box)
+    ax.add_artist(patch)
     if not auto:  # the land reaches beyond the map; keep the view
         ax.set_xlim(xlim)
         ax.set_ylim(ylim)
     elif len(path.vertices):
+        v = path.vertices
+        ax.update_datalim(np.array([v.min(axis=0), v.max(axis=0)]))
         ax.autoscale_view()
     return ax
 

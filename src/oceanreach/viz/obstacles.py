@@ -199,7 +199,8 @@ def plot_avoidance(flow, grid, routes, obstacles, times, blind=None, title=None,
             ax = plot_avoidance_panel(flow, grid, routes, obstacles, t, ax=axes[row], blind=blind,
                                       labels=(row == 0), **common, title=f"({row + 1}) {when}")
             ax.set_xlim(x0, x1)
-    mesh = next((c for ax in axes for c in ax.collections if c.get_gid() == FLOW_GID), None)
+    mesh = next((c for ax in axes for c in (*ax.images, *ax.collections) if c.get_gid() == FLOW_GID),
+                None)
     if colorbar and mesh is not None:
         units = "cm/s" if geo is not None else (speed_units(flow) or "flow units")
         fig.colorbar(mesh, ax=axes, shrink=0.3 if geo is None else 0.5, label=f"current speed ({units})")
@@ -283,8 +284,9 @@ def save_animation(path, flow, grid, routes, obstacles, t0, t1, *, blind=None, f
     With ``geo`` (``problem.geo``) the frames are maps, titled with the date. The current's
     colour range is the same in every frame (one colour bar).
 
-    GIF always (Pillow); the suffix ``.mp4`` uses ffmpeg when available. Written atomically.
-    Returns the path written.
+    ``path``: a file, or a list of files to write from the same frames (each frame is drawn
+    once). GIF always (Pillow); the suffix ``.mp4`` uses ffmpeg when available. Written
+    atomically. Returns the path written (the list, for a list).
     """
     from matplotlib import animation
     from matplotlib.cm import ScalarMappable
@@ -292,7 +294,7 @@ def save_animation(path, flow, grid, routes, obstacles, t0, t1, *, blind=None, f
 
     from oceanreach.viz.style import cmocean, lightened
 
-    path = Path(path)
+    paths = [Path(q) for q in path] if isinstance(path, list | tuple) else [Path(path)]
     ts = np.linspace(t0, t1, int(frames))
     routes, blind = list(routes), (list(blind) if blind else None)
     x0, x1 = _window(grid, routes + (blind or []), obstacles, ts) if geo is None else grid.x
@@ -315,14 +317,16 @@ def save_animation(path, flow, grid, routes, obstacles, t0, t1, *, blind=None, f
                     ax.plot(line[:, 0], line[:, 1], color="black", lw=0.6, alpha=0.8, zorder=3.5)
         ax.set_xlim(x0, x1)
         ax.set_title(f"{title}, {L.when(t, geo)}", fontsize=10)
-        return []
 
-    anim = animation.FuncAnimation(fig, draw, frames=len(ts), blit=False)
-    if path.suffix.lower() == ".mp4":
-        writer = animation.FFMpegWriter(fps=fps)
-    else:
-        writer = animation.PillowWriter(fps=fps)
-    with _partial(path) as tmp:
-        anim.save(tmp, writer=writer)
+    writers = [animation.FFMpegWriter(fps=fps) if q.suffix.lower() == ".mp4" else
+               animation.PillowWriter(fps=fps) for q in paths]
+    dpi = fig.dpi
+    with contextlib.ExitStack() as stack:
+        for q, writer in zip(paths, writers, strict=True):
+            stack.enter_context(writer.saving(fig, stack.enter_context(_partial(q)), dpi))
+        for k in range(len(ts)):  # each frame drawn once, grabbed by every writer
+            draw(k)
+            for writer in writers:
+                writer.grab_frame()
     plt.close(fig)
-    return path
+    return paths if isinstance(path, list | tuple) else paths[0]

@@ -167,7 +167,8 @@ def plot_flow(flow, grid, t, ax=None, streamlines=True, cmap=cmocean.cm.speed, c
     Returns
     -------
     matplotlib.axes.Axes
-        The axes drawn into; the speed is a mesh with gid ``"oceanreach-flow-speed"``.
+        The axes drawn into; the speed is an image (or, around land cells, a mesh) with gid
+        ``"oceanreach-flow-speed"``.
     """
     ax = new_axes(ax, grid)
     if lighten:
@@ -177,20 +178,23 @@ def plot_flow(flow, grid, t, ax=None, streamlines=True, cmap=cmocean.cm.speed, c
     lo, hi = speed_range(flow, grid, [t], geo) if vmin is None or vmax is None else (vmin, vmax)
     lo, hi = (lo if vmin is None else vmin), (hi if vmax is None else vmax)
     speed = scale * np.hypot(u, v)
-    xe = np.concatenate([[grid.x[0]], grid.xc, [grid.x[1]]])
-    ye = np.concatenate([[grid.y[0]], grid.yc, [grid.y[1]]])
+    smooth = None
     if coastline_of(geo) is not None:
         # the polygons cover the land: colour runs on beneath them instead of stopping at the
         # cells, whose staircase would show wherever the coast cuts a cell
-        nan = ~(np.isfinite(u) & np.isfinite(v))
-        mesh = ax.pcolormesh(xe, ye, np.pad(_filled(speed, nan), 1, mode="edge"), cmap=cmap,
-                             vmin=lo, vmax=hi, shading="gouraud", zorder=1, rasterized=True)
+        smooth = _filled(speed, ~(np.isfinite(u) & np.isfinite(v)))
     elif np.any(invalid):
         mesh = ax.pcolormesh(grid.xf, grid.yf, np.ma.masked_where(invalid, speed), cmap=cmap,
                              vmin=lo, vmax=hi, shading="flat", zorder=1, rasterized=True)
-    else:  # smooth between the cell centres; edge values repeated out to the domain edges
-        mesh = ax.pcolormesh(xe, ye, np.pad(speed, 1, mode="edge"), cmap=cmap, vmin=lo, vmax=hi,
-                             shading="gouraud", zorder=1, rasterized=True)
+    else:
+        smooth = speed
+    if smooth is not None:
+        # smooth between the cell centres (bilinear), edge values out to the domain's edges: an
+        # image, whose pixels are the cells of the uniform grid (a Gouraud-shaded mesh looks the
+        # same and takes a second to draw on a grid of 500 × 500)
+        mesh = ax.imshow(smooth, extent=(grid.x[0], grid.x[1], grid.y[0], grid.y[1]),
+                         origin="lower", interpolation="bilinear", cmap=cmap, vmin=lo, vmax=hi,
+                         aspect=ax.get_aspect(), zorder=1, rasterized=True)
     mesh.set_gid(FLOW_GID)
     u0 = np.where(invalid, 0.0, u)
     v0 = np.where(invalid, 0.0, v)

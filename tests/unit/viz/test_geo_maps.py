@@ -204,7 +204,7 @@ def test_plan_map_says_what_and_when(geo, plan):
     assert "F = 25 cm/s" in title and "released 2026-02-05 00:00 UTC" in title
     assert "fronts every" in title and ("day" in title or "hour" in title)
     assert [a.get_ylabel() for a in ax.child_axes] == ["current speed (cm/s)"]
-    (mesh,) = [c for c in ax.collections if c.get_gid() == "oceanreach-flow-speed"]
+    (mesh,) = [c for c in (*ax.images, *ax.collections) if c.get_gid() == "oceanreach-flow-speed"]
     assert mesh.get_clim() == pytest.approx((0.0, 10.0))
     assert all(t.get_text().endswith((" d", " h")) for t in ax.texts)  # fronts: time since release
     legend = [t.get_text() for t in ax.get_legend().get_texts()]
