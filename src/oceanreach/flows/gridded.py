@@ -234,6 +234,7 @@ class GriddedFlow(Flow):
         self._records: OrderedDict[int, np.ndarray] = OrderedDict()
         self._speeds: dict[int, float] = {}
         self._last_bracket = None  # (t, [(record, weight)]) of the latest point asked for
+        self._last_span = None  # (t_i, t_i+1, record i, record i+1) of the latest interval
 
     @staticmethod
     def _coord(ds, name, what):
@@ -383,7 +384,7 @@ class GriddedFlow(Flow):
         iy, fy = self._ya.locate_one(y)
         last = self._last_bracket
         if last is None or last[0] != t:
-            last = (t, [(self._record(k), w) for k, w in self._bracket(t)])
+            last = (t, self._terms(t))
             self._last_bracket = last
         u = v = 0.0
         for rec, w in last[1]:
@@ -391,6 +392,21 @@ class GriddedFlow(Flow):
             u += du
             v += dv
         return np.float64(u), np.float64(v)
+
+    def _terms(self, t: float) -> list:
+        # _bracket(t) with the records themselves; inside the interval of the latest call, from
+        # that interval (an integrator's stages fall between the same two records)
+        span = self._last_span
+        if span is not None and span[0] < t < span[1]:
+            lo, hi, ra, rb = span
+            a = (t - lo) / (hi - lo)
+            if 0.0 < a < 1.0:  # (else the end record alone, as _bracket gives it)
+                return [(ra, 1.0 - a), (rb, a)]
+        terms = self._bracket(t)
+        if len(terms) == 2:
+            (i, _), (j, _) = terms
+            self._last_span = (float(self._tc[i]), float(self._tc[j]), self._record(i), self._record(j))
+        return [(self._record(k), w) for k, w in terms]
 
     def velocity_at(self, x: float, y: float, t: float) -> tuple[float, float]:
         u, v = self._at_point(float(x), float(y), t)

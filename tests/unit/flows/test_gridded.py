@@ -358,3 +358,24 @@ def test_velocity_at_one_point_alternating_times(flow_of):
         u, v = flow.velocity_at(px[k], py[k], times[q])
         assert type(u) is float and type(v) is float
         np.testing.assert_array_equal([u, v], [many[q][0][k], many[q][1][k]])
+
+
+@pytest.mark.parametrize("order", ["increasing", "random"])
+def test_velocity_at_many_times_between_the_same_records(order):
+    # velocity_at keeps the latest interval between two records (an integrator's stages fall
+    # inside it): at any times, in any order, the values of the array evaluation, bit for bit
+    ds = make_ds()
+    ds["u"] = ds["u"].copy()
+    ds["u"][:, :2, :2] = np.nan  # land: the sea weights renormalised, NaN where all is land
+    flow = GriddedFlow(ds)
+    (x0, x1), (y0, y1) = flow.extent
+    lo, hi = flow.time_span()
+    assert flow._tc.size > 3
+    rng = np.random.default_rng(5)
+    ts = np.concatenate([rng.uniform(lo, hi, 300), flow._tc])  # records themselves too
+    ts = np.sort(ts) if order == "increasing" else rng.permutation(ts)
+    px, py = rng.uniform(x0, x1, ts.size), rng.uniform(y0, y1, ts.size)
+    for x, y, t in zip(px, py, ts, strict=True):
+        u, v = flow.velocity_at(x, y, t)
+        want = flow.velocity(np.array([x, x]), np.array([y, y]), t)
+        np.testing.assert_array_equal([u, v], [want[0][0], want[1][0]])
