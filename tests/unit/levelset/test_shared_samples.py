@@ -64,27 +64,33 @@ def test_the_shared_store_keeps_to_its_size(monkeypatch):
     assert 5 * one - max(sizes) < sampling._SHARED[again].nbytes <= 5 * one
 
 
-def test_samples_cover_the_band_box_and_are_taken_again_when_it_outgrows_them():
-    """After the first (whole-grid) sample a sample covers the band's box and a margin; a band
-    rebuilt outside a slot's box has that slot sampled again. The answer is the one of samples
-    of the whole grid, bit for bit."""
+def _gyre():
+    return orc.flows.KinematicDoubleGyre(A=0.1, eps=0.25, omega=2 * np.pi / 10)
+
+
+@pytest.mark.parametrize("flow_of", [_flow, _gyre], ids=["gridded: faces near the band", "analytic: a box"])
+def test_samples_near_the_band_are_taken_again_when_it_outgrows_them(flow_of):
+    """After the first (whole-grid) sample a sample covers the faces within a margin of the band
+    (a gridded flow) or the band's box and a margin (a flow evaluated row by column); a band
+    rebuilt outside a slot's region has that slot sampled again. The answer is the one of
+    samples of the whole grid, bit for bit."""
     from oceanreach.levelset import sampling
 
-    grid = orc.Grid(x=(0.0, 2.0), y=(0.0, 1.0), shape=(60, 30))
+    grid = orc.Grid(x=(0.0, 2.0), y=(0.0, 1.0), shape=(120, 60))
     kw = dict(start=(0.3, 0.4), speed=0.2, goals=[(1.5, 0.6)])
     sampling.clear_shared()
-    boxed = orc.reach(_flow(), grid, **kw)
+    near = orc.reach(flow_of(), grid, **kw)
     sampling.clear_shared()
-    with pytest.MonkeyPatch.context() as mp:  # boxes tight around the band: often outgrown
+    with pytest.MonkeyPatch.context() as mp:  # regions tight around the band: often outgrown
         mp.setattr(sampling, "MARGIN", 1)
         mp.setattr(sampling, "SNAP", 1)
-        tight = orc.reach(_flow(), grid, **kw)
+        tight = orc.reach(flow_of(), grid, **kw)
     sampling.clear_shared()
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(sampling.FlowSampler, "_box", lambda self: self._full)
-        whole = orc.reach(_flow(), grid, **kw)
+        whole = orc.reach(flow_of(), grid, **kw)
     assert whole.stats["flow_resamples"] == 0
     assert tight.stats["flow_resamples"] > 0
-    for res in (boxed, tight):
+    for res in (near, tight):
         np.testing.assert_array_equal(res.arrival, whole.arrival)
         assert res.goal_times == whole.goal_times
