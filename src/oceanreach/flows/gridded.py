@@ -233,7 +233,6 @@ class GriddedFlow(Flow):
         self.steady = self._tc.size <= 1
         self._records: OrderedDict[int, np.ndarray] = OrderedDict()
         self._speeds: dict[int, float] = {}
-        self._last_bracket = None  # (t, [(record, weight)]) of the latest point asked for
         self._last_span = None  # (t_i, t_i+1, record i, record i+1) of the latest interval
 
     @staticmethod
@@ -375,19 +374,14 @@ class GriddedFlow(Flow):
 
     def _at_point(self, x: float, y: float, t: float):
         # velocity() at one point (the backtracking's many calls): the same arithmetic, without
-        # the arrays; the records of the latest time are kept (a Runge–Kutta step asks for the
-        # same time twice, and the route's points for the same times as the step before)
+        # the arrays
         (x0, x1), (y0, y1) = self._bounds
         if not (x0 <= x <= x1 and y0 <= y <= y1):
             self.sampler(np.array([x]), np.array([y]))  # raises the extent error
         ix, fx = self._xa.locate_one(x)
         iy, fy = self._ya.locate_one(y)
-        last = self._last_bracket
-        if last is None or last[0] != t:
-            last = (t, self._terms(t))
-            self._last_bracket = last
         u = v = 0.0
-        for rec, w in last[1]:
+        for rec, w in self._terms(t):
             du, dv = _bilinear_point(rec, iy, fy, ix, fx, w)
             u += du
             v += dv
@@ -395,7 +389,8 @@ class GriddedFlow(Flow):
 
     def _terms(self, t: float) -> list:
         # _bracket(t) with the records themselves; inside the interval of the latest call, from
-        # that interval (an integrator's stages fall between the same two records)
+        # that interval (a route's and an integrator's times fall between the same two records
+        # again and again)
         span = self._last_span
         if span is not None and span[0] < t < span[1]:
             lo, hi, ra, rb = span

@@ -226,8 +226,8 @@ class FlowSampler:
 
     The padded arrays follow the kernels' layout: ``u[J, I]`` on the west face of padded cell
     ``(J, I)``, ``v[J, I]`` on its south face, zero on faces touching land or the boundary.
-    A slot holds the faces of the cells in its box (see the module's notes); the faces outside
-    it are never read while the band lies inside the box.
+    A slot holds the faces of the cells in its region (see the module's notes); the faces outside
+    it are never read while the band lies inside the region.
     """
 
     SLOTS = 4
@@ -253,7 +253,7 @@ class FlowSampler:
         self.stack_u = tuple(np.zeros(self._shapes[0]) for _ in range(self.SLOTS))
         self.stack_v = tuple(np.zeros(self._shapes[1]) for _ in range(self.SLOTS))
         self._slot_key: list[object] = [None] * self.SLOTS
-        self._slot_box: list[tuple] = [(0, 0, 0, 0)] * self.SLOTS
+        self._slot_region: list = [(0, 0, 0, 0)] * self.SLOTS  # a box, or _Points
         self._slot_speed = np.zeros(self.SLOTS)
         self._full = (0, ny, 0, nx)
         self.need = self._full  # the cells whose faces the kernels read (set by cover()) ...
@@ -262,7 +262,7 @@ class FlowSampler:
         self._by_point = bool(getattr(flow, "samples_by_point", False))
         self._grid_key = _grid_key(grid)
         self.samples = 0  # fresh samples of the flow
-        self.resampled = 0  # of which knots sampled again because the band outgrew their box
+        self.resampled = 0  # of which knots sampled again because the band outgrew their region
         self._seen: set = set()
         self.shared = 0  # samples taken from an earlier solve in the same flow and grid
         self.spacing = None  # of the time lattice (mode "lattice")
@@ -281,7 +281,7 @@ class FlowSampler:
     # ------------------------------------------------------------------ sampling
     def cover(self, spans: np.ndarray) -> None:
         """The band is now ``spans`` (padded rows and columns): from here on the slots must hold
-        the faces of its cells. A slot whose box does not is sampled again when next used."""
+        the faces of its cells. A slot whose region does not is sampled again when next used."""
         g = GHOST
         if spans.shape[0] == 0:
             return
@@ -290,11 +290,11 @@ class FlowSampler:
         self.need = need
         self._spans = spans
         for q in range(self.SLOTS):
-            if self._slot_key[q] is not None and not _covers(self._slot_box[q], spans, need):
+            if self._slot_key[q] is not None and not _covers(self._slot_region[q], spans, need):
                 self._slot_key[q] = None
                 self._last = (None, self._last[1])
 
-    def _box(self):
+    def _region(self):
         # the region a fresh sample covers: the whole grid for the solve's first fresh sample,
         # else the faces within MARGIN cells of the band (flows sampled by point), or the band's
         # box widened by MARGIN cells and snapped outward to multiples of SNAP
@@ -335,11 +335,11 @@ class FlowSampler:
             region, uu, vv, speed = entry
             self._write(slot, region, uu, vv, t)
             self._slot_key[slot] = key
-            self._slot_box[slot] = region
+            self._slot_region[slot] = region
             self._slot_speed[slot] = speed
             self.shared += 1
             return
-        region = self._box()
+        region = self._region()
         if isinstance(region, _Points):
             (uu,) = region.at_u(t)
             (vv,) = region.at_v(t)
@@ -352,7 +352,7 @@ class FlowSampler:
         self._slot_key[slot] = None  # a half-written slot holds nothing
         speed = self._write(slot, region, uu, vv, t)
         self._slot_key[slot] = key
-        self._slot_box[slot] = region
+        self._slot_region[slot] = region
         self._slot_speed[slot] = speed
         self.samples += 1
         if key in self._seen:

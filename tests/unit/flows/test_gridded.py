@@ -344,7 +344,7 @@ def test_one_point_gives_the_value_of_many(flow_of):
 
 @pytest.mark.parametrize("flow_of", [lambda: GriddedFlow(make_ds()), land_flow])
 def test_velocity_at_one_point_alternating_times(flow_of):
-    # velocity_at keeps the records of the latest time asked for: points asked for at
+    # velocity_at keeps the records of the latest interval asked for: points asked for at
     # alternating times get the values of the array evaluation at each time, bit for bit
     flow = flow_of()
     (x0, x1), (y0, y1) = flow.extent

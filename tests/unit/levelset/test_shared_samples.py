@@ -87,7 +87,7 @@ def test_samples_near_the_band_are_taken_again_when_it_outgrows_them(flow_of):
         tight = orc.reach(flow_of(), grid, **kw)
     sampling.clear_shared()
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(sampling.FlowSampler, "_box", lambda self: self._full)
+        mp.setattr(sampling.FlowSampler, "_region", lambda self: self._full)
         whole = orc.reach(flow_of(), grid, **kw)
     assert whole.stats["flow_resamples"] == 0
     assert tight.stats["flow_resamples"] > 0
