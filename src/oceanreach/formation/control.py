@@ -38,7 +38,7 @@ from oceanreach.formation.search import search, search_centre, search_regular
 from oceanreach.formation.tracks import disc_tracks, field_tracks
 from oceanreach.grid import Grid
 from oceanreach.levelset.settings import Settings
-from oceanreach.levelset.solver import reach
+from oceanreach.levelset.solver import check_flow_and_grid, reach
 from oceanreach.levelset.start import StartFront, _rays, start_front
 from oceanreach.planning.backtrack import backtrack, kept_out
 from oceanreach.planning.plan import check_clearance, plan
@@ -323,6 +323,7 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
     if not (max_delay >= 0.0):
         raise InvalidInput(f"max_delay = {max_delay!r}: need a number >= 0 (a fraction of the "
                            "leader's optimal duration)")
+    check_flow_and_grid(flow, grid)
     followers = [grid.check_point(f"followers[{k}]", p) for k, p in enumerate(followers)]
     if not followers:
         raise InvalidInput("followers: need at least one follower start point")

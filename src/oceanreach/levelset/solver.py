@@ -25,7 +25,7 @@ from oceanreach.levelset.settings import Settings
 from oceanreach.levelset.start import initial_phi, signed_distance, start_front
 from oceanreach.levelset.step import NORMAL_KIND, advance, first_half_step
 
-__all__ = ["reach"]
+__all__ = ["check_flow_and_grid", "reach"]
 
 #: Bands of fewer cells are updated on one thread: below it the work of a kernel call (some
 #: microseconds) does not pay for waking the other threads, and a thread that has to wait for
@@ -34,6 +34,18 @@ __all__ = ["reach"]
 #: 50 % (WENO5) longer on one, a 15 000-cell band 40 %; with the other core busy, two threads
 #: took 2.4–2.7 times as long as one.
 PARALLEL_BAND = 5_000
+
+
+def check_flow_and_grid(flow, grid) -> None:
+    """Raise :class:`InvalidInput` naming ``flow`` or ``grid`` when it is not of its kind."""
+    if not isinstance(flow, Flow):
+        hint = (" (for a callable fn(x, y, t) -> (u, v), pass oceanreach.flows.FunctionFlow(fn))"
+                if callable(flow) else "")
+        raise InvalidInput(f"flow = {flow!r}: need an oceanreach flow (oceanreach.flows: Uniform, "
+                           f"FunctionFlow, KinematicDoubleGyre, GriddedFlow, ...){hint}")
+    if not isinstance(grid, Grid):
+        raise InvalidInput(f"grid = {grid!r}: need an oceanreach.Grid(x=(x0, x1), y=(y0, y1), "
+                           "shape=(nx, ny))")
 
 
 def _check_speed(speed) -> float:
@@ -90,6 +102,7 @@ def reach(
     progress : callable(t, steps), optional
         Called after each step.
     """
+    check_flow_and_grid(flow, grid)
     settings = settings or Settings()
     F = _check_speed(speed)
     start = grid.check_point("start", start)

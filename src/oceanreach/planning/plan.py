@@ -12,7 +12,7 @@ from oceanreach.flows.base import Flow
 from oceanreach.grid import Grid
 from oceanreach.levelset.result import ReachResult
 from oceanreach.levelset.settings import Settings
-from oceanreach.levelset.solver import reach
+from oceanreach.levelset.solver import check_flow_and_grid, reach
 from oceanreach.planning.backtrack import backtrack
 from oceanreach.planning.route import Route
 from oceanreach.planning.simulate import miss_distance
@@ -62,6 +62,7 @@ def plan(
         Bad input (named), :class:`UnreachableGoal`, or :class:`ObstacleViolation` when a
         route enters an obstacle (a failure of the solve, never silently returned).
     """
+    check_flow_and_grid(flow, grid)
     goal = grid.check_point("goal", goal)
     return plan_many(flow, grid, start=start, goals=[goal], speed=speed, t0=t0, t_max=t_max,
                      settings=settings, obstacles=obstacles, names=[name], simulate=simulate,
@@ -94,6 +95,7 @@ def plan_many(
     called as the front advances; ``keep_out(p) -> p`` moves backtracked points off land the
     grid does not resolve (see :func:`~oceanreach.planning.backtrack.backtrack`).
     """
+    check_flow_and_grid(flow, grid)
     if unreachable not in ("raise", "skip"):
         raise InvalidInput(f"unreachable = {unreachable!r}: choose 'raise' or 'skip'")
     if isinstance(settings, str):

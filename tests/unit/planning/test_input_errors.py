@@ -126,3 +126,27 @@ def test_bad_t_max_type():
 def test_reach_without_goals_needs_t_max():
     with pytest.raises(orc.InvalidInput, match=r"^reach\(\) without goals needs t_max"):
         orc.reach(STILL, GRID, start=START, speed=1.0)
+
+
+def test_a_flow_or_grid_of_another_kind_is_named():
+    grid = orc.Grid(x=(0, 1), y=(0, 1), shape=(20, 20))
+
+    def fn(x, y, t):
+        return 0.0 * x, 0.0 * y
+
+    with pytest.raises(orc.InvalidInput, match=r"^flow = <function .*: need an oceanreach flow .*"
+                                                r"pass oceanreach\.flows\.FunctionFlow\(fn\)\)$"):
+        orc.plan(fn, grid, start=(0.2, 0.2), goal=(0.8, 0.8), speed=1.0)
+    with pytest.raises(orc.InvalidInput, match=r"^flow = 0\.3: need an oceanreach flow .*\)$"):
+        orc.plan(0.3, grid, start=(0.2, 0.2), goal=(0.8, 0.8), speed=1.0)
+    with pytest.raises(orc.InvalidInput, match=r"^grid = \(0, 1\): need an oceanreach\.Grid"):
+        orc.plan(orc.flows.Uniform(u=0.1, v=0.0), (0, 1), start=(0.2, 0.2), goal=(0.8, 0.8), speed=1.0)
+
+
+def test_a_formation_with_a_flow_of_another_kind_is_named():
+    from oceanreach.formation import plan_formation
+
+    grid = orc.Grid(x=(0, 1), y=(0, 1), shape=(20, 20))
+    with pytest.raises(orc.InvalidInput, match=r"^flow = 'gyre': need an oceanreach flow"):
+        plan_formation("gyre", grid, leader_start=(0.2, 0.2), leader_goal=(0.8, 0.8),
+                       followers=[(0.25, 0.2)], speed=1.0)
