@@ -37,8 +37,7 @@ from oceanreach.formation.scores import RegularPolygon
 from oceanreach.formation.search import search, search_centre, search_regular
 from oceanreach.formation.tracks import disc_tracks, field_tracks
 from oceanreach.grid import Grid
-from oceanreach.levelset.settings import Settings
-from oceanreach.levelset.solver import check_flow_and_grid, reach
+from oceanreach.levelset.solver import check_flow_and_grid, reach, resolve_settings
 from oceanreach.levelset.start import StartFront, _rays, start_front
 from oceanreach.planning.backtrack import backtrack, kept_out
 from oceanreach.planning.plan import check_clearance, plan
@@ -310,8 +309,7 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
         together stops waiting). Only when that fails too does ``fallback`` apply.
     """
     wall0 = _time.perf_counter()
-    settings = Settings() if settings is None else (Settings.preset(settings) if isinstance(settings, str)
-                                                    else settings)
+    settings = resolve_settings(settings)
     if fallback not in ("relax", "error"):
         raise InvalidInput(f"fallback = {fallback!r}: choose 'relax' or 'error'")
     if isinstance(along, bool) or not isinstance(along, int | np.integer) or along < 0:

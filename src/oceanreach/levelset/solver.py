@@ -21,11 +21,11 @@ from oceanreach.levelset.history import History
 from oceanreach.levelset.obstacles import ObstacleCells, carve
 from oceanreach.levelset.result import ReachResult
 from oceanreach.levelset.sampling import FlowSampler
-from oceanreach.levelset.settings import Settings
+from oceanreach.levelset.settings import PRESETS, Settings
 from oceanreach.levelset.start import initial_phi, signed_distance, start_front
 from oceanreach.levelset.step import NORMAL_KIND, advance, first_half_step
 
-__all__ = ["check_flow_and_grid", "reach"]
+__all__ = ["check_flow_and_grid", "reach", "resolve_settings"]
 
 #: Bands of fewer cells are updated on one thread: below it the work of a kernel call (some
 #: microseconds) does not pay for waking the other threads, and a thread that has to wait for
@@ -46,6 +46,28 @@ def check_flow_and_grid(flow, grid) -> None:
     if not isinstance(grid, Grid):
         raise InvalidInput(f"grid = {grid!r}: need an oceanreach.Grid(x=(x0, x1), y=(y0, y1), "
                            "shape=(nx, ny))")
+
+
+def resolve_settings(settings) -> Settings:
+    """The settings given, a preset by name, or (None) the default ones; anything else is named."""
+    if settings is None:
+        return Settings()
+    if isinstance(settings, str):
+        return Settings.preset(settings)
+    if not isinstance(settings, Settings):
+        raise InvalidInput(f"settings = {settings!r}: need an oceanreach.Settings (e.g. "
+                           "Settings(cfl=0.5), Settings.preset('fast').replace(...)) or a preset "
+                           f"name, one of {sorted(PRESETS)}")
+    return settings
+
+
+def _obstacle_list(obstacles) -> list:
+    if obstacles is None:
+        return []
+    try:
+        return list(obstacles)
+    except TypeError:
+        raise InvalidInput(f"obstacles = {obstacles!r}: need a list of Obstacle") from None
 
 
 def _check_speed(speed) -> float:
@@ -103,7 +125,7 @@ def reach(
         Called after each step.
     """
     check_flow_and_grid(flow, grid)
-    settings = settings or Settings()
+    settings = resolve_settings(settings)
     F = _check_speed(speed)
     start = grid.check_point("start", start)
     goals = [grid.check_point(f"goals[{k}]", g) for k, g in enumerate(goals)]
@@ -119,7 +141,7 @@ def reach(
     if t_max is None:
         t_max = t0 + 20.0 * diag / F
         span_end = flow.time_span()[1]
-        for ob in obstacles or ():
+        for ob in _obstacle_list(obstacles):
             if hasattr(ob, "time_span"):
                 span_end = min(span_end, ob.time_span()[1])
         if np.isfinite(span_end):
@@ -299,12 +321,7 @@ def _check_obstacles(obstacles, start, goals, t0: float, t_max: float) -> list:
     """The obstacles as a list, after checking that each has the interface the solve uses,
     is defined over the planning window, does not cover the start at the release time, and,
     when it never moves, does not cover a goal."""
-    if obstacles is None:
-        return []
-    try:
-        obstacles = list(obstacles)
-    except TypeError:
-        raise InvalidInput(f"obstacles = {obstacles!r}: need a list of Obstacle") from None
+    obstacles = _obstacle_list(obstacles)
     need = ("kernel", "position", "velocity", "max_speed", "signed_distance", "shape")
     for k, ob in enumerate(obstacles):
         missing = [a for a in need if not hasattr(ob, a)]

@@ -12,7 +12,7 @@ from oceanreach.flows.base import Flow
 from oceanreach.grid import Grid
 from oceanreach.levelset.result import ReachResult
 from oceanreach.levelset.settings import Settings
-from oceanreach.levelset.solver import check_flow_and_grid, reach
+from oceanreach.levelset.solver import check_flow_and_grid, reach, resolve_settings
 from oceanreach.planning.backtrack import backtrack
 from oceanreach.planning.route import Route
 from oceanreach.planning.simulate import miss_distance
@@ -98,8 +98,7 @@ def plan_many(
     check_flow_and_grid(flow, grid)
     if unreachable not in ("raise", "skip"):
         raise InvalidInput(f"unreachable = {unreachable!r}: choose 'raise' or 'skip'")
-    if isinstance(settings, str):
-        settings = Settings.preset(settings)
+    settings = resolve_settings(settings)
     goals = list(goals)
     if names is None:
         names = [f"vehicle-{k + 1}" for k in range(len(goals))] if len(goals) > 1 else ["vehicle"]

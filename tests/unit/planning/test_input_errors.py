@@ -150,3 +150,16 @@ def test_a_formation_with_a_flow_of_another_kind_is_named():
     with pytest.raises(orc.InvalidInput, match=r"^flow = 'gyre': need an oceanreach flow"):
         plan_formation("gyre", grid, leader_start=(0.2, 0.2), leader_goal=(0.8, 0.8),
                        followers=[(0.25, 0.2)], speed=1.0)
+
+
+def test_settings_and_obstacles_of_another_kind_are_named():
+    grid = orc.Grid(x=(0, 1), y=(0, 1), shape=(20, 20))
+    flow = orc.flows.Uniform(u=0.1, v=0.0)
+    kw = dict(start=(0.2, 0.2), goal=(0.8, 0.8), speed=1.0)
+    with pytest.raises(orc.InvalidInput, match=re.escape(
+            "settings = {'cfl': 0.5}: need an oceanreach.Settings (e.g. Settings(cfl=0.5), "
+            "Settings.preset('fast').replace(...)) or a preset name, one of "
+            "['accurate', 'default', 'fast']")):
+        orc.plan(flow, grid, settings={"cfl": 0.5}, **kw)
+    with pytest.raises(orc.InvalidInput, match=r"^obstacles = 3: need a list of Obstacle$"):
+        orc.plan(flow, grid, obstacles=3, **kw)
