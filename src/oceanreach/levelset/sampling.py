@@ -165,12 +165,23 @@ class _Points:
         vf[1:] |= cells
         ju, iu = np.nonzero(uf & uopen)
         jv, iv = np.nonzero(vf & vopen)
-        self.u_index = (ju + g, iu + g)
-        self.v_index = (jv + g, iv + g)
+        self.grid = grid
+        self.u_index = ((ju + g).astype(np.int32), (iu + g).astype(np.int32))
+        self.v_index = ((jv + g).astype(np.int32), (iv + g).astype(np.int32))
         self.size = ju.size + jv.size
+        # the flow's samplers at the faces, while this is the region fresh samples cover
         self.at_u = flow.sampler(grid.xf[iu], grid.yc[ju], ("u",))
         self.at_v = flow.sampler(grid.xc[iv], grid.yf[jv], ("v",))
-        self._xy = ((grid.xf[iu], grid.yc[ju]), (grid.xc[iv], grid.yf[jv]))
+
+    @property
+    def nbytes(self) -> int:
+        """What a sample kept with this region holds besides its values."""
+        return self.mask.nbytes + sum(a.nbytes for a in (*self.u_index, *self.v_index))
+
+    def retire(self) -> None:
+        # fresh samples cover another region now: the samplers (the flow's interpolation
+        # weights at every face) go; the faces stay for the samples kept with this region
+        self.at_u = self.at_v = None
 
     def holds(self, spans: np.ndarray) -> bool:
         return _inside(spans, self.mask)
@@ -179,8 +190,9 @@ class _Points:
         J, I = self.u_index if name == "u" else self.v_index
         big, k = _scatter(values, J, I, dst)
         if k >= 0:
-            xs, ys = self._xy[0 if name == "u" else 1]
-            raise FlowError.not_finite(name, values[k], xs[k], ys[k], t)
+            g, grid = GHOST, self.grid
+            xs, ys = (grid.xf, grid.yc) if name == "u" else (grid.xc, grid.yf)
+            raise FlowError.not_finite(name, values[k], xs[I[k] - g], ys[J[k] - g], t)
         return big
 
 
@@ -209,7 +221,9 @@ class _Table(OrderedDict):
 
 
 def _size(entry) -> int:
-    return entry[1].nbytes + entry[2].nbytes
+    # the values, and the faces of a region by point (counted with each sample kept with it)
+    region = entry[0]
+    return entry[1].nbytes + entry[2].nbytes + (region.nbytes if isinstance(region, _Points) else 0)
 
 
 def _shared_put(flow, key, entry) -> None:
@@ -304,11 +318,13 @@ class FlowSampler:
         if self._by_point and self._spans is not None:
             pts = self._points
             if pts is None or not pts.holds(self._spans):
-                pts = _Points(self.flow, self.grid, self._spans, self._uopen, self._vopen)
+                if pts is not None:
+                    pts.retire()
+                pts = self._points = _Points(self.flow, self.grid, self._spans, self._uopen,
+                                             self._vopen)
             # half the faces or more: the whole grid, which is never outgrown
             if pts.size >= 0.5 * (self._uopen.size + self._vopen.size):
                 return self._full
-            self._points = pts
             return pts
         j0, j1, i0, i1 = self.need
         box = (max((j0 - MARGIN) // SNAP * SNAP, 0), min(-((-j1 - MARGIN) // SNAP) * SNAP, ny),

@@ -98,3 +98,22 @@ def test_land_nan_in_the_file_is_fine_but_nan_in_the_water_is_named():
     bad["u"][:, 3, 1:4] = np.nan  # ... until the whole 3 × 3 block around it is missing
     with pytest.raises(orc.FlowError, match=r"flow component u is nan at \(x, y\) = "):
         orc.plan(orc.flows.GriddedFlow(bad), GRID, start=START, goal=GOAL, speed=F, t0=T0)
+
+
+def test_a_hole_appearing_later_near_the_front_is_named():
+    """Missing values that appear only in later records are named by the sample that first
+    meets them (a sample of the faces near the band, not the solve's first, whole-grid one):
+    variable, a place where the current is indeed missing, and the record's time."""
+    import re
+
+    ds = records()
+    late = TIMES >= 0.6 - 1e-9  # from t = 0.6 on, the nodes x = 0, 0.5 and y = -0.1, 0.3 missing
+    ds["u"][late, 1:3, 1:3] = np.nan
+    flow = orc.flows.GriddedFlow(ds)
+    with pytest.raises(orc.FlowError) as info:
+        orc.plan(flow, GRID, start=START, goal=GOAL, speed=F, t0=T0)
+    m = re.match(r"flow component u is nan at \(x, y\) = \(([-\d.e]+), ([-\d.e]+)\), t = 0\.6,",
+                 str(info.value))
+    assert m, str(info.value)
+    x, y = float(m.group(1)), float(m.group(2))
+    assert np.isnan(flow.velocity(x, y, 0.6)[0]) and np.isfinite(flow.velocity(x, y, 0.5)[0])
