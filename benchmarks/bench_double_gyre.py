@@ -4,7 +4,8 @@ Prints, per grid and preset: steps, wall time of the forward solve to the goal (
 apart: every kernel is compiled on a small grid first), ns per active (narrow-band) cell-step
 and per grid cell-step, the arrival time and its difference from the reference (the "accurate"
 preset on 801×401); then hj_reachability (WENO5, TVD-RK3; start disc of 3 cells) on the same
-grids in the same process, and the speed ratio.
+grids in the same process, and the speed ratio, on the same grid and at equal accuracy (our
+wall time interpolated to the peer's error between the two of our grids that bracket it).
 
     python benchmarks/bench_double_gyre.py [--no-peer] [--repeat N] [--peer-repeat N]
 
@@ -71,6 +72,7 @@ def main() -> None:
     from peer_hj import solve_hj
 
     peer_repeat = int(sys.argv[sys.argv.index("--peer-repeat") + 1]) if "--peer-repeat" in sys.argv else 3
+    peers = []
     for shape in SHAPES:
         # the best of several solves, as for ours (wall times on shared machines vary by ±40 %)
         p = min((solve_hj(shape) for _ in range(peer_repeat)), key=lambda r: r["solve_s"])
@@ -79,6 +81,23 @@ def main() -> None:
               f"{p['solve_s']:>9.3f}{'':>9}{p['ns_per_cell_step']:>9.1f}{'':>8}"
               f"{p['arrival_time']:>11.5f}{(p['arrival_time'] - ref) / ref:>10.1e}"
               f"   (compile {p['compile_s']:.1f} s; {ratio:.0f}x the default preset's wall time)")
+        peers.append((abs(p["arrival_time"] - ref) / ref, p["solve_s"], shape))
+    # at equal accuracy: the default preset's wall time at the peer's error, interpolated in
+    # log(time) against log(error) between the two of our grids that bracket it
+    ours_err = [(abs(rows[("default", sh)]["arrival"] - ref) / ref, rows[("default", sh)]["wall"])
+                for sh in SHAPES]
+    print()
+    for err, wall, shape in peers:
+        lo = [(e, w) for e, w in ours_err if e >= err]
+        hi = [(e, w) for e, w in ours_err if e < err]
+        if not lo or not hi:
+            print(f"hj_reachability {shape[0]}x{shape[1]} (error {err:.1e}): outside our grids' errors")
+            continue
+        (e0, w0), (e1, w1) = min(lo), max(hi)
+        f = (np.log(err) - np.log(e0)) / (np.log(e1) - np.log(e0))
+        w = np.exp(np.log(w0) + f * (np.log(w1) - np.log(w0)))
+        print(f"hj_reachability {shape[0]}x{shape[1]} (error {err:.1e}, {wall:.3f} s): the default "
+              f"preset reaches that error in about {w:.3f} s, {wall / w:.0f}x faster at equal accuracy")
 
 
 if __name__ == "__main__":
