@@ -12,7 +12,7 @@ from oceanreach.flows.base import Flow
 from oceanreach.grid import Grid
 from oceanreach.levelset.result import ReachResult
 from oceanreach.levelset.settings import Settings
-from oceanreach.levelset.solver import check_flow_and_grid, reach, resolve_settings
+from oceanreach.levelset.solver import check_flow_and_grid, reach
 from oceanreach.planning.backtrack import backtrack
 from oceanreach.planning.route import Route
 from oceanreach.planning.simulate import miss_distance
@@ -95,11 +95,9 @@ def plan_many(
     called as the front advances; ``keep_out(p) -> p`` moves backtracked points off land the
     grid does not resolve (see :func:`~oceanreach.planning.backtrack.backtrack`).
     """
-    check_flow_and_grid(flow, grid)
     if unreachable not in ("raise", "skip"):
         raise InvalidInput(f"unreachable = {unreachable!r}: choose 'raise' or 'skip'")
-    settings = resolve_settings(settings)
-    goals = list(goals)
+    goals = list(goals)  # (flow, grid and settings are checked by reach)
     if names is None:
         names = [f"vehicle-{k + 1}" for k in range(len(goals))] if len(goals) > 1 else ["vehicle"]
     try:
