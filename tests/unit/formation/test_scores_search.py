@@ -126,8 +126,10 @@ def test_compiled_search_is_the_same(nf):
 
 
 def brute_along(score, L_track, tracks, d_min, d_max):
-    # every combination, bounds at every sub-time, root mean square of the score over them
-    best, arg = np.inf, None
+    # every combination, bounds at every sub-time, root mean square of the score over them;
+    # returns the least score and the end points of every combination that attains it (two
+    # vehicles make a regular "polygon" whatever their distance: all feasible pairs tie)
+    scored = []
     for combo in itertools.product(*[range(len(t)) for t in tracks]):
         V = np.stack([L_track, *[t[c] for t, c in zip(tracks, combo, strict=True)]], axis=1)  # (S, m, 2)
         d = np.hypot(*(V[:, :, None, :] - V[:, None, :, :]).transpose(3, 0, 1, 2))
@@ -135,9 +137,11 @@ def brute_along(score, L_track, tracks, d_min, d_max):
         if d[:, iu[0], iu[1]].min() < d_min or d[:, iu[0], iu[1]].max() > d_max:
             continue
         g = float(np.sqrt(np.mean(np.asarray(score(V)) ** 2)))
-        if g < best:
-            best, arg = g, np.array([t[c][-1] for t, c in zip(tracks, combo, strict=True)])
-    return best, arg
+        scored.append((g, np.array([t[c][-1] for t, c in zip(tracks, combo, strict=True)])))
+    if not scored:
+        return np.inf, []
+    best = min(g for g, _ in scored)
+    return best, [a for g, a in scored if g <= best + 1e-14]
 
 
 @pytest.mark.parametrize("nf", [1, 2, 3])
@@ -153,14 +157,14 @@ def test_search_along_the_interval_is_the_brute_force_optimum(nf):
               for _ in range(nf)]
     fronts = [t[:, -1] for t in tracks]
     for d_min, d_max in ((0.0, np.inf), (0.1, 1.0)):
-        want, arg = brute_along(score, L_track, tracks, d_min, d_max)
+        want, best = brute_along(score, L_track, tracks, d_min, d_max)
         for finder in (search, search_regular):
             res = finder(score, L_track[-1], fronts, d_min, d_max, tracks=tracks, leader_track=L_track)
-            if arg is None:
+            if not best:
                 assert res.points is None
                 continue
             assert res.score == pytest.approx(want, abs=1e-14)
-            np.testing.assert_array_equal(res.points, arg)
+            assert any(np.array_equal(res.points, a) for a in best)
 
 
 def test_a_bound_broken_inside_the_interval_excludes_a_candidate():
