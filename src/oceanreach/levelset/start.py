@@ -120,62 +120,130 @@ class StartFront:
         return self.times.copy(), xy, np.arctan2(p[:, 1], p[:, 0])
 
 
-def _velocity_and_jacobian(flow: Flow, x: np.ndarray, t: float, delta: float, grid: Grid):
-    # the point and its four neighbours at ±delta in one call of the flow; a current missing
-    # on land (NaN in model output) is taken as still water there: rays that reach land are
-    # clipped by it, and only water points must have a current
-    M = x.shape[0]
-    offs = np.array([[0.0, 0.0], [delta, 0.0], [-delta, 0.0], [0.0, delta], [0.0, -delta]])
-    pts = np.empty((2, 5, M))
-    np.add(x.T[:, None, :], offs.T[:, :, None], out=pts)
-    # a ray that leaves the domain sees the current at its edge (such a front is not used)
-    np.clip(pts[0], grid.x[0], grid.x[1], out=pts[0])
-    np.clip(pts[1], grid.y[0], grid.y[1], out=pts[1])
-    u, v = flow.velocity(pts[0].ravel(), pts[1].ravel(), t)
-    u = np.asarray(u, dtype=float).reshape(5, M)
-    v = np.asarray(v, dtype=float).reshape(5, M)
-    if not (np.isfinite(u).all() and np.isfinite(v).all()):
+_OFFSETS = np.array([[0.0, 0.0], [1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]])
+
+
+@nb.njit(cache=True)
+def _stencil(x, delta, lo, hi, pts):  # pragma: no cover - compiled
+    # pts[:, q, k]: ray k's point and its four neighbours at ±delta, clipped to the domain (a
+    # ray that leaves it sees the current at its edge; such a front is not used)
+    for k in range(x.shape[0]):
+        for q in range(5):
+            for c in range(2):
+                pts[c, q, k] = min(max(x[k, c] + delta * _OFFSETS[q, c], lo[c]), hi[c])
+
+
+@nb.njit(cache=True)
+def _dry_points(pts, x0, y0, dx, dy, land, dry):  # pragma: no cover - compiled
+    # Grid.dry at every point of the stencil: outside the domain or in a land cell
+    ny, nx = land.shape
+    for q in range(pts.shape[1]):
+        for k in range(pts.shape[2]):
+            i = int(np.floor((pts[0, q, k] - x0) / dx))
+            j = int(np.floor((pts[1, q, k] - y0) / dy))
+            dry[q, k] = i < 0 or i >= nx or j < 0 or j >= ny or land[j, i]
+
+
+@nb.njit(cache=True, inline="always")
+def _derivatives(u, v, dry, one_sided, ip, im, k, delta):  # pragma: no cover - compiled
+    # (∂u, ∂v) along the axis of stencil points ip (+delta) and im (−delta) of ray k: central,
+    # or next to land one-sided on the water side, or zero with land on both sides
+    if not one_sided or (not dry[ip, k] and not dry[im, k]):
+        return (u[ip, k] - u[im, k]) / (2.0 * delta), (v[ip, k] - v[im, k]) / (2.0 * delta)
+    if not dry[ip, k]:
+        return (u[ip, k] - u[0, k]) / delta, (v[ip, k] - v[0, k]) / delta
+    if not dry[im, k]:
+        return (u[0, k] - u[im, k]) / delta, (v[0, k] - v[im, k]) / delta
+    return 0.0, 0.0
+
+
+@nb.njit(cache=True)
+def _characteristics(u, v, dry, mask_nan, one_sided, p, speed, delta, dx_out, dp_out):  # pragma: no cover
+    """The right-hand sides ``dx/dt = F p/|p| + V`` and ``dp/dt = −(∇V)ᵀ p`` of the rays from
+    the current at their stencils (u, v: (5, M)). A missing value on a ``dry`` point is still
+    water (``mask_nan``); ``one_sided``: next to land, one-sided differences on the water side
+    (the coast is no gradient). Returns ``(component, q, k)`` of a missing value in the water,
+    or ``(-1, -1, -1)``."""
+    M = u.shape[1]
+    if mask_nan:
+        for comp in (u, v):
+            for q in range(5):
+                for k in range(M):
+                    if not np.isfinite(comp[q, k]) and dry[q, k]:
+                        comp[q, k] = 0.0
+    for c in range(2):
+        comp = u if c == 0 else v
+        for q in range(5):
+            for k in range(M):
+                if not np.isfinite(comp[q, k]):
+                    return c, q, k
+    for k in range(M):
+        # ∂u/∂x, ∂v/∂x, then ∂u/∂y, ∂v/∂y
+        dudx, dvdx = _derivatives(u, v, dry, one_sided, 1, 2, k, delta)
+        dudy, dvdy = _derivatives(u, v, dry, one_sided, 3, 4, k, delta)
+        norm = np.hypot(p[k, 0], p[k, 1])
+        dx_out[k, 0] = speed * (p[k, 0] / norm) + u[0, k]
+        dx_out[k, 1] = speed * (p[k, 1] / norm) + v[0, k]
+        dp_out[k, 0] = -(dudx * p[k, 0] + dvdx * p[k, 1])
+        dp_out[k, 1] = -(dudy * p[k, 0] + dvdy * p[k, 1])
+    return -1, -1, -1
+
+
+@nb.njit(cache=True)
+def _near_land(pts, margin, xc, yc, dx, dy, land):  # pragma: no cover - compiled
+    # whether a point lies closer than ``margin`` to the centre of a land cell
+    x0, y0 = xc[0], yc[0]
+    ny, nx = land.shape
+    for k in range(pts.shape[0]):
+        px, py = pts[k, 0], pts[k, 1]
+        i0 = max(int(np.floor((px - margin - x0) / dx)), 0)
+        i1 = min(int(np.ceil((px + margin - x0) / dx)) + 1, nx)
+        j0 = max(int(np.floor((py - margin - y0) / dy)), 0)
+        j1 = min(int(np.ceil((py + margin - y0) / dy)) + 1, ny)
+        for j in range(j0, j1):
+            for i in range(i0, i1):
+                if land[j, i] and np.hypot(px - xc[i], py - yc[j]) < margin:
+                    return True
+    return False
+
+
+class _Characteristics:
+    """The rays' right-hand side in ``flow`` on ``grid``: the current at each ray's point and
+    its four neighbours at ±delta in one call of the flow. A current missing on land (NaN in
+    model output) is taken as still water there: rays that reach land are clipped by it, and
+    only water points must have a current."""
+
+    def __init__(self, flow: Flow, grid: Grid, M: int, delta: float) -> None:
+        self.flow, self.grid, self.delta = flow, grid, delta
+        self.pts = np.empty((2, 5, M))
+        self.dry = np.zeros((5, M), dtype=np.bool_)
+        self.lo = np.array([grid.x[0], grid.y[0]], dtype=float)
+        self.hi = np.array([grid.x[1], grid.y[1]], dtype=float)
+        self.land = grid.land if grid.land is not None else np.zeros((1, 1), dtype=np.bool_)
+
+    def __call__(self, x: np.ndarray, p: np.ndarray, t: float, speed: float):
+        grid, pts, dry = self.grid, self.pts, self.dry
+        _stencil(x, self.delta, self.lo, self.hi, pts)
+        M = x.shape[0]
+        u, v = self.flow.velocity(pts[0].ravel(), pts[1].ravel(), t)
+        u = np.array(u, dtype=float).reshape(5, M)
+        v = np.array(v, dtype=float).reshape(5, M)
         if grid.land is not None:
-            dry = grid.dry(pts[0].ravel(), pts[1].ravel()).reshape(5, M)
-            u = np.where(dry & ~np.isfinite(u), 0.0, u)
-            v = np.where(dry & ~np.isfinite(v), 0.0, v)
-        for name, comp in (("u", u), ("v", v)):
-            bad = ~np.isfinite(comp)
-            if bad.any():
-                q, k = np.argwhere(bad)[0]
-                p = x[k] + offs[q]
-                raise FlowError.not_finite(name, comp[q, k], p[0], p[1], t)
-    jac = np.empty((M, 2, 2))  # jac[:, i, j] = ∂V_j / ∂x_i
-    h2 = 2.0 * delta
-    jac[:, 0, 0] = (u[1] - u[2]) / h2
-    jac[:, 0, 1] = (v[1] - v[2]) / h2
-    jac[:, 1, 0] = (u[3] - u[4]) / h2
-    jac[:, 1, 1] = (v[3] - v[4]) / h2
-    if not grid.has_land:
-        return np.stack([u[0], v[0]], 1), jac
-    # next to land, one-sided differences on the water side (the coast is no gradient), for
-    # the rays with a neighbour on land (the others keep the central differences)
-    wet = ~grid.dry(pts[0].ravel(), pts[1].ravel()).reshape(5, M)
-    cols = np.nonzero(~wet[1:].all(axis=0))[0]
-    if cols.size == 0:
-        return np.stack([u[0], v[0]], 1), jac
-    wet = wet[:, cols]
-    for axis, (ip, im) in enumerate(((1, 2), (3, 4))):
-        both = wet[ip] & wet[im]
-        wp = np.where(both | ~wet[im], ip, 0)
-        wm = np.where(both | ~wet[ip], im, 0)
-        wp = np.where(wet[ip], wp, 0)
-        wm = np.where(wet[im], wm, 0)
-        span = (np.where(wp > 0, 1.0, 0.0) + np.where(wm > 0, 1.0, 0.0)) * delta
-        up, um = u[wp, cols], u[wm, cols]
-        vp, vm = v[wp, cols], v[wm, cols]
-        safe = np.where(span > 0, span, 1.0)
-        jac[cols, axis, 0] = np.where(span > 0, (up - um) / safe, 0.0)
-        jac[cols, axis, 1] = np.where(span > 0, (vp - vm) / safe, 0.0)
-    return np.stack([u[0], v[0]], 1), jac
+            _dry_points(pts, grid.x[0], grid.y[0], grid.dx, grid.dy, self.land, dry)
+        a = np.empty((M, 2))
+        b = np.empty((M, 2))
+        c, q, k = _characteristics(u, v, dry, grid.land is not None, grid.has_land, p, speed,
+                                   self.delta, a, b)
+        if c >= 0:
+            comp = (u, v)[c]
+            point = x[k] + self.delta * _OFFSETS[q]
+            raise FlowError.not_finite("uv"[c], comp[q, k], point[0], point[1], t)
+        return a, b
 
 
-def _rays(flow, start, t0, tau, speed, M, n, delta, grid):
+def _rays(flow, start, t0, tau, speed, M, n, delta, grid, abort=None):
+    """The M rays from ``start`` over ``[t0, t0 + tau]`` in n RK4 steps: ``(times, xs, ps)``,
+    or None as soon as ``abort(points, t)`` is true of a step's new points."""
     theta = 2 * np.pi * np.arange(M) / M
     x = np.tile(np.asarray(start, dtype=float), (M, 1))
     p = np.stack([np.cos(theta), np.sin(theta)], 1)
@@ -183,27 +251,22 @@ def _rays(flow, start, t0, tau, speed, M, n, delta, grid):
     ps = np.empty((n + 1, M, 2))
     xs[0], ps[0] = x, p
     h = tau / n
-
-    def rhs(x, p, t):
-        V, jac = _velocity_and_jacobian(flow, x, t, delta, grid)
-        pn = p / np.hypot(p[:, 0], p[:, 1])[:, None]
-        dp = np.empty_like(p)  # −(∇V)ᵀ p
-        dp[:, 0] = -(jac[:, 0, 0] * p[:, 0] + jac[:, 0, 1] * p[:, 1])
-        dp[:, 1] = -(jac[:, 1, 0] * p[:, 0] + jac[:, 1, 1] * p[:, 1])
-        return speed * pn + V, dp
+    rhs = _Characteristics(flow, grid, M, delta)
 
     t = t0
     for j in range(n):
-        a1, b1 = rhs(x, p, t)
-        a2, b2 = rhs(x + 0.5 * h * a1, p + 0.5 * h * b1, t + 0.5 * h)
-        a3, b3 = rhs(x + 0.5 * h * a2, p + 0.5 * h * b2, t + 0.5 * h)
-        a4, b4 = rhs(x + h * a3, p + h * b3, t + h)
+        a1, b1 = rhs(x, p, t, speed)
+        a2, b2 = rhs(x + 0.5 * h * a1, p + 0.5 * h * b1, t + 0.5 * h, speed)
+        a3, b3 = rhs(x + 0.5 * h * a2, p + 0.5 * h * b2, t + 0.5 * h, speed)
+        a4, b4 = rhs(x + h * a3, p + h * b3, t + h, speed)
         x_new = x + h / 6 * (a1 + 2 * a2 + 2 * a3 + a4)
         p_new = p + h / 6 * (b1 + 2 * b2 + 2 * b3 + b4)
         p_new = p_new / np.hypot(p_new[:, 0], p_new[:, 1])[:, None]
         x, p = x_new, p_new
         t += h
         xs[j + 1], ps[j + 1] = x, p
+        if abort is not None and abort(x, t0 + h * (j + 1)):
+            return None
     return t0 + h * np.arange(n + 1), xs, ps
 
 
@@ -230,8 +293,24 @@ def start_front(flow: Flow, grid: Grid, start, speed: float, t0: float, radius: 
     delta = 1e-3 * min(grid.dx, grid.dy)
     tau = radius / speed
     smallest = 2.0 * h / speed
+
+    def blocked(x, t):
+        # a front whose rays touch land or come near an obstacle is not clear: a try that
+        # would be halved for it stops there
+        if grid.has_land and _near_land(x, h, grid.xc, grid.yc, grid.dx, grid.dy, grid.land):
+            return True
+        return not _clear_of(obstacles, np.array([t]), x[None], clearance)
+
     while True:
-        times, xs, ps = _rays(flow, start, t0, tau, speed, M, n, delta, grid)
+        # a try at more than two cells is halved when it is not clear, as when it folds
+        rays = _rays(flow, start, t0, tau, speed, M, n, delta, grid,
+                     abort=blocked if not shrink or tau > smallest * (1 + 1e-9) else None)
+        if rays is None:
+            if not shrink:
+                return None
+            tau = max(0.5 * tau, smallest)
+            continue
+        times, xs, ps = rays
         poly = xs[-1]
         if not _simple(poly):
             if not shrink:
