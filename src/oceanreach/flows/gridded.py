@@ -21,6 +21,7 @@ __all__ = ["GriddedFlow"]
 #: Bytes of cleaned records (NaN → 0, sea mask) kept per flow, least recently used first out:
 #: the formation's short solves go back and forth over the same records.
 _CACHE_BYTES = 256 * 2**20
+_NO_SEA = np.zeros((2, 0))
 
 
 def _sorter(name: str, values: np.ndarray):
@@ -90,6 +91,48 @@ def _bilinear_row(rec, comps, j, wy, ix, fx, weight, out, masked):  # pragma: no
         out[0, b] += scale * (w00 * a0[i] + w01 * a0[i + one] + w10 * a1[i] + w11 * a1[i + one])
         if two:
             out[1, b] += scale * (w00 * b0[i] + w01 * b0[i + one] + w10 * b1[i] + w11 * b1[i + one])
+
+
+@njit(cache=True)
+def _corner_weights(iy, fy, ix, fx, nx, flat, w):  # pragma: no cover - compiled
+    # the points' south-west corners (flat indices in a record plane of nx columns) and their
+    # four bilinear weights, as _bilinear_kernel computes them
+    for p in range(flat.size):
+        wy, wx = fy[p], fx[p]
+        flat[p] = iy[p] * nx + ix[p]
+        w[0, p] = (1.0 - wy) * (1.0 - wx)
+        w[1, p] = (1.0 - wy) * wx
+        w[2, p] = wy * (1.0 - wx)
+        w[3, p] = wy * wx
+
+
+@njit(cache=True)
+def _sea_weights(mask, nx, flat, w, sea):  # pragma: no cover - compiled
+    # the weight of the sea corners at each point, as _bilinear_kernel computes it, and its
+    # inverse (NaN where all four corners are land)
+    for p in range(flat.size):
+        f = flat[p]
+        s = (w[0, p] * mask[f] + w[1, p] * mask[f + 1]
+             + w[2, p] * mask[f + nx] + w[3, p] * mask[f + nx + 1])
+        sea[0, p] = s
+        sea[1, p] = 1.0 / s if s > 0.0 else np.nan
+
+
+@njit(cache=True)
+def _bilinear_cached(plane, comps, nx, flat, w, sea, weight, out):  # pragma: no cover - compiled
+    """_bilinear_kernel with the corners and weights found once (``plane``: the record as
+    ``(c, ny · nx)``; ``sea``: the sea weights of its mask and their inverses, or empty without
+    land): the same arithmetic, for points sampled at many times."""
+    masked = sea.shape[1] > 0
+    for p in range(flat.size):
+        f = flat[p]
+        scale = weight
+        if masked:  # (sea[1] = 1 / sea[0], the scale of a single record)
+            scale = sea[1, p] if weight == 1.0 else (weight / sea[0, p] if sea[0, p] > 0.0 else np.nan)
+        for c in range(comps.size):
+            r = plane[comps[c]]
+            out[c, p] += scale * (w[0, p] * r[f] + w[1, p] * r[f + 1]
+                                  + w[2, p] * r[f + nx] + w[3, p] * r[f + nx + 1])
 
 
 @njit(cache=True)
@@ -234,6 +277,10 @@ class GriddedFlow(Flow):
         self._records: OrderedDict[int, np.ndarray] = OrderedDict()
         self._speeds: dict[int, float] = {}
         self._last_span = None  # (t_i, t_i+1, record i, record i+1) of the latest interval
+        # the first record's sea mask (False when it has no land), and per record seen whether
+        # its own mask is the same: samplers then keep their points' sea weights
+        self._mask: np.ndarray | bool | None = None
+        self._same_mask: dict[int, bool] = {}
 
     @staticmethod
     def _coord(ds, name, what):
@@ -301,6 +348,10 @@ class GriddedFlow(Flow):
         if land:
             rec[:2, ~sea] = 0.0
             rec[2] = sea
+        if self._mask is None:
+            self._mask = rec[2].copy() if land else False
+        self._same_mask[k] = (not land) if self._mask is False else (
+            land and np.array_equal(rec[2], self._mask))
         self._records[k] = rec
         while len(self._records) > 2 and len(self._records) * rec.nbytes > _CACHE_BYTES:
             self._records.popitem(last=False)
@@ -439,13 +490,47 @@ class GriddedFlow(Flow):
                                                       (int(np.prod(shape[:-1])), shape[-1]))
         args = [np.broadcast_to(a, shape).reshape(plane) for a in (iy, fy, ix, fx)]
 
+        rows = args[0].strides[1] == 0 and args[1].strides[1] == 0
+        cached: list = []  # points off a lattice, sampled again: their corners and weights
+
         def at(t: float) -> tuple[np.ndarray, ...]:
             out = np.zeros((comps.size, *plane))
-            for k, w in self._bracket(t):
-                _bilinear_kernel(self._record(k), comps, *args, w, out)
+            terms = self._bracket(t)
+            if not rows and not cached and calls:
+                cached.extend(self._corners(*args))
+            calls.append(None)
+            for k, w in terms:
+                rec = self._record(k)
+                if cached and self._same_mask.get(k, False):
+                    flat, weights, nx = cached[:3]
+                    sea = self._sea_of(cached) if rec.shape[0] == 3 else _NO_SEA
+                    _bilinear_cached(rec.reshape(rec.shape[0], -1), comps, nx, flat, weights, sea,
+                                     w, out.reshape(comps.size, -1))
+                else:
+                    _bilinear_kernel(rec, comps, *args, w, out)
             return tuple(out.reshape((comps.size, *shape)))
 
+        calls: list = []
         return at
+
+    def _corners(self, iy, fy, ix, fx) -> list:
+        # the corners and weights of points sampled again and again (see _bilinear_cached)
+        nx = self._xc.size
+        n = iy.size
+        flat = np.empty(n, dtype=np.int64)
+        weights = np.empty((4, n))
+        _corner_weights(iy.reshape(-1), fy.reshape(-1), ix.reshape(-1), fx.reshape(-1), nx, flat,
+                        weights)
+        return [flat, weights, nx, None]
+
+    def _sea_of(self, cached: list) -> np.ndarray:
+        # the sea weights of the first record's mask at the cached points (computed once)
+        if cached[3] is None:
+            flat, weights, nx = cached[:3]
+            sea = np.empty((2, flat.size))
+            _sea_weights(self._mask.reshape(-1), nx, flat, weights, sea)
+            cached[3] = sea
+        return cached[3]
 
     def time_span(self) -> tuple[float, float]:
         """First and last record times as floats (``(-inf, inf)`` when steady)."""

@@ -379,3 +379,32 @@ def test_velocity_at_many_times_between_the_same_records(order):
         u, v = flow.velocity_at(x, y, t)
         want = flow.velocity(np.array([x, x]), np.array([y, y]), t)
         np.testing.assert_array_equal([u, v], [want[0][0], want[1][0]])
+
+
+def test_a_sampler_called_again_gives_the_values_of_a_fresh_one():
+    # a sampler called more than once keeps its points' corners and weights (and the sea
+    # weights of the first record's land mask): its values are those of a fresh evaluation to
+    # the last bit, at the records and between them, also for a record whose land differs
+    rng = np.random.default_rng(11)
+    ds = make_ds()
+    u = ds["u"].values.copy()
+    v = ds["v"].values.copy()
+    u[:, :2, :2] = v[:, :2, :2] = np.nan  # land in every record
+    u[3, 4, 5] = np.nan  # and in record 3 only
+    ds = ds.assign(u=(("time", "y", "x"), u), v=(("time", "y", "x"), v))
+    x, y = random_points(rng, 500)
+    x = np.concatenate([x, [X[0], X[1], X[-1]]])
+    y = np.concatenate([y, [Y[0], Y[1], Y[-1]]])
+    flow = GriddedFlow(ds)
+    at = flow.sampler(x, y)
+    times = [0.0, 10.0, 25.0, 27.5, 30.0, 35.0, 3.7, 40.0, 25.0]
+    for t in times + times:
+        fresh = GriddedFlow(ds).velocity(x, y, t)
+        for a, b in zip(at(t), fresh, strict=True):
+            np.testing.assert_array_equal(a, b)
+    assert np.isnan(at(0.0)[0][-3])  # the corner (X[0], Y[0]) is land: NaN, not a number
+    near = (x >= X[4]) & (y >= Y[3])  # the cell next to the node that is land in record 3
+    assert np.isnan(at(30.0)[0][-1])  # the node itself
+    near[-1] = False
+    assert np.isfinite(at(30.0)[0][near]).all()
+    assert not np.array_equal(at(30.0)[0][near], GriddedFlow(make_ds()).velocity(x[near], y[near], 30.0)[0])
