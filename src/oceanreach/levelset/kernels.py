@@ -36,17 +36,20 @@ _U3 = np.uint64(3)
 # fastmath without "nnan"/"ninf": NaN marks unreached cells and must survive.
 FASTMATH = {"contract", "arcp", "nsz", "afn", "reassoc"}
 _jit = nb.njit(cache=True, fastmath=FASTMATH, nogil=True)
+# stencil helpers are inlined into the loops that call them (Numba's own inlining): LLVM leaves
+# a call to a helper as large as WENO5's, and a loop with a call does not vectorise
+_ijit = nb.njit(cache=True, fastmath=FASTMATH, nogil=True, inline="always")
 # the band kernels spread their spans over the cores (rows are independent)
 _pjit = nb.njit(cache=True, fastmath=FASTMATH, nogil=True, parallel=True)
 
 
-@_jit
+@_ijit
 def _wall(v, inner):
     # a land/ghost neighbour is replaced by the stencil's inner value (zero-gradient wall)
     return inner if v > LAND_THRESHOLD else v
 
 
-@_jit
+@_ijit
 def _cross2(r, rs1, rs2, rn1, rn2, I):
     # the cross of radius 2 around column I of row r (rs*, rn*: the rows south and north), land
     # and ghost values replaced by the wall rule: c, w1, w2, e1, e2, s1, s2, n1, n2
@@ -59,7 +62,7 @@ def _cross2(r, rs1, rs2, rn1, rn2, I):
             _wall(rn2[I], n1))
 
 
-@_jit
+@_ijit
 def _minmod(a, b):
     # the argument of least magnitude if both have one sign, else 0 (branch-free, so that the
     # loops calling it vectorise)
@@ -67,7 +70,7 @@ def _minmod(a, b):
     return m if a * b > 0.0 else 0.0
 
 
-@_jit
+@_ijit
 def _mc(a, b):
     # monotonised-central limiter: minmod(2a, 2b, (a + b)/2), branch-free
     c = 0.5 * (a + b)
@@ -75,7 +78,7 @@ def _mc(a, b):
 
 
 # --------------------------------------------------------------------------- normal motion
-@_jit
+@_ijit
 def _godunov(dm, dp):
     # Osher–Sethian upwind squared derivative for an outward-moving front (F >= 0)
     m = dm if dm > 0.0 else 0.0
@@ -100,7 +103,7 @@ def normal_godunov1(src, base, out, spans, h, speed, idx, idy, a, b):
             o[I] = a * r0[I] + b * (c - h * speed * np.sqrt(g2))
 
 
-@_jit
+@_ijit
 def _eno2_pair(m2, m1, c, p1, p2, inv):
     # second-order ENO one-sided derivatives (D⁻, D⁺) from five values along one axis
     dmm = c - 2.0 * m1 + m2
@@ -126,7 +129,7 @@ def normal_eno2(src, base, out, spans, h, speed, idx, idy, a, b):
             o[I] = a * r0[I] + b * (c - h * speed * np.sqrt(g2))
 
 
-@_jit
+@_ijit
 def _weno5(v1, v2, v3, v4, v5):
     # Jiang–Shu WENO5 reconstruction of a derivative from five consecutive differences
     s1 = 13.0 / 12.0 * (v1 - 2.0 * v2 + v3) ** 2 + 0.25 * (v1 - 4.0 * v2 + 3.0 * v3) ** 2
@@ -142,7 +145,7 @@ def _weno5(v1, v2, v3, v4, v5):
     return (a1 * p1 + a2 * p2 + a3 * p3) / (a1 + a2 + a3)
 
 
-@_jit
+@_ijit
 def _weno5_pair(m3, m2, m1, c, p1, p2, p3, inv):
     d1 = (m2 - m3) * inv
     d2 = (m1 - m2) * inv
@@ -182,7 +185,7 @@ def normal_weno5(src, base, out, spans, h, speed, idx, idy, a, b):
 
 
 # --------------------------------------------------------------------------- advection
-@_jit
+@_ijit
 def _face(vel, m2, m1, p1, p2):
     # MC-limited upwind value at the face between m1 and p1 for a face velocity vel
     up = m1 + 0.5 * _mc(m1 - m2, p1 - m1)
