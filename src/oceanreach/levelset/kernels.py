@@ -131,18 +131,30 @@ def normal_eno2(src, base, out, spans, h, speed, idx, idy, a, b):
 
 @_ijit
 def _weno5(v1, v2, v3, v4, v5):
-    # Jiang–Shu WENO5 reconstruction of a derivative from five consecutive differences
-    s1 = 13.0 / 12.0 * (v1 - 2.0 * v2 + v3) ** 2 + 0.25 * (v1 - 4.0 * v2 + 3.0 * v3) ** 2
-    s2 = 13.0 / 12.0 * (v2 - 2.0 * v3 + v4) ** 2 + 0.25 * (v2 - v4) ** 2
-    s3 = 13.0 / 12.0 * (v3 - 2.0 * v4 + v5) ** 2 + 0.25 * (3.0 * v3 - 4.0 * v4 + v5) ** 2
-    eps = 1e-6 * max(v1 * v1, v2 * v2, v3 * v3, v4 * v4, v5 * v5) + 1e-99
-    a1 = 0.1 / (s1 + eps) ** 2
-    a2 = 0.6 / (s2 + eps) ** 2
-    a3 = 0.3 / (s3 + eps) ** 2
+    # Jiang–Shu WENO5 reconstruction of a derivative from five consecutive differences; the
+    # weights d_k / (ε + β_k)² are taken times Π (ε + β_k)², which leaves one division
+    t1 = v1 - 2.0 * v2 + v3
+    t2 = v2 - 2.0 * v3 + v4
+    t3 = v3 - 2.0 * v4 + v5
+    r1 = v1 - 4.0 * v2 + 3.0 * v3
+    r2 = v2 - v4
+    r3 = 3.0 * v3 - 4.0 * v4 + v5
+    eps = 1e-6 * max(max(max(v1 * v1, v2 * v2), max(v3 * v3, v4 * v4)), v5 * v5) + 1e-99
+    e1 = 13.0 / 12.0 * t1 * t1 + 0.25 * r1 * r1 + eps
+    e2 = 13.0 / 12.0 * t2 * t2 + 0.25 * r2 * r2 + eps
+    e3 = 13.0 / 12.0 * t3 * t3 + 0.25 * r3 * r3 + eps
+    q1 = e1 * e1
+    q2 = e2 * e2
+    q3 = e3 * e3
+    a1 = 0.1 * q2 * q3
+    a2 = 0.6 * q1 * q3
+    a3 = 0.3 * q1 * q2
     p1 = v1 / 3.0 - 7.0 / 6.0 * v2 + 11.0 / 6.0 * v3
     p2 = -v2 / 6.0 + 5.0 / 6.0 * v3 + v4 / 3.0
     p3 = v3 / 3.0 + 5.0 / 6.0 * v4 - v5 / 6.0
-    return (a1 * p1 + a2 * p2 + a3 * p3) / (a1 + a2 + a3)
+    den = a1 + a2 + a3
+    # (the products underflow only where every difference is below ~1e-50: p2 then)
+    return (a1 * p1 + a2 * p2 + a3 * p3) / den if den > 0.0 else p2
 
 
 @_ijit
