@@ -29,11 +29,12 @@ __all__ = ["check_flow_and_grid", "reach", "resolve_settings"]
 
 #: Bands of fewer cells are updated on one thread: below it the work of a kernel call (some
 #: microseconds) does not pay for waking the other threads, and a thread that has to wait for
-#: a busy core stalls every call. Measured on two cores (double gyre, README benchmark): a
-#: 3 600-cell band takes as long on one thread as on two, a 7 300-cell band 10 % (ENO2) to
-#: 50 % (WENO5) longer on one, a 15 000-cell band 40 %; with the other core busy, two threads
-#: took 2.4–2.7 times as long as one.
-PARALLEL_BAND = 5_000
+#: a busy core stalls every call. Measured on two cores: the double gyre at 201×101 (a band of
+#: 3 600 cells) takes 60 ms on two threads and 70 ms on one, at 101×51 (1 700 cells) 24 and
+#: 26 ms; but the formation's short solves (bands of a few thousand cells between other work)
+#: took 15 % longer with 1 000 than with 5 000 here, and as long with 3 000. With the other
+#: core busy, two threads took 2.4–2.7 times as long as one.
+PARALLEL_BAND = 3_000
 
 
 def check_flow_and_grid(flow, grid) -> None:
