@@ -281,6 +281,7 @@ class GriddedFlow(Flow):
         # its own mask is the same: samplers then keep their points' sea weights
         self._mask: np.ndarray | bool | None = None
         self._same_mask: dict[int, bool] = {}
+        self._last_bound = None  # (t0 range, t1 range, bound) of the latest max_speed
 
     @staticmethod
     def _coord(ds, name, what):
@@ -561,14 +562,25 @@ class GriddedFlow(Flow):
         if self.steady:
             ks = range(1)
         else:
-            lo = max(int(np.searchsorted(self._tc, t0, side="right")) - 1, 0)
-            hi = min(int(np.searchsorted(self._tc, t1, side="left")), self._tc.size - 1)
+            # the records of the latest call, while t0 and t1 fall between the same records
+            last = self._last_bound
+            if last is not None and last[0] <= t0 < last[1] and last[2] < t1 <= last[3]:
+                return last[4]
+            tc, n = self._tc, self._tc.size
+            lo = max(int(np.searchsorted(tc, t0, side="right")) - 1, 0)
+            hi = min(int(np.searchsorted(tc, t1, side="left")), n - 1)
             ks = range(lo, max(hi, lo) + 1)
+            # where t0 gives this lo, and t1 this hi
+            window = (tc[lo] if lo > 0 else -np.inf, tc[lo + 1] if lo + 1 < n else np.inf,
+                      tc[hi - 1] if hi > 0 else -np.inf, tc[hi] if hi < n - 1 else np.inf)
         for k in ks:
             if k not in self._speeds:
                 rec = self._record(k)
                 self._speeds[k] = float(np.hypot(rec[0], rec[1]).max())
-        return max(self._speeds[k] for k in ks)
+        bound = max(self._speeds[k] for k in ks)
+        if not self.steady:
+            self._last_bound = (*(float(w) for w in window), bound)
+        return bound
 
     def __repr__(self) -> str:
         n = self._names

@@ -281,6 +281,7 @@ class FlowSampler:
         self.shared = 0  # samples taken from an earlier solve in the same flow and grid
         self.spacing = None  # of the time lattice (mode "lattice")
         self._last: tuple[object, np.ndarray] = (None, np.zeros(0, dtype=np.int64))
+        self._interval = None  # (t_a, t_b, slots) of the latest knot interval (mode "knots")
         self._keep = _shareable(flow)  # fresh samples go to the shared table
         if flow.steady:
             self.mode = "steady"
@@ -427,11 +428,20 @@ class FlowSampler:
         elif self.mode == "every-step":
             slots, w = self._ensure([(("t", t), t)]), [1.0]
         elif self.mode == "knots":
-            knots = np.asarray(self.flow.time_knots(t, t), dtype=float)
-            k = int(np.clip(np.searchsorted(knots, t, side="right") - 1, 0, knots.size - 2))
-            ta, tb = knots[k], knots[k + 1]
+            # the two knots around t, as long as t stays between them and their slots hold
+            # them (a step's time falls between the same two records again and again)
+            last = self._interval
+            if last is not None and last[0] <= t < last[1] and \
+                    self._slot_key[last[2][0]] == ("k", last[0]) and \
+                    self._slot_key[last[2][1]] == ("k", last[1]):
+                ta, tb, slots = last
+            else:
+                knots = np.asarray(self.flow.time_knots(t, t), dtype=float)
+                k = int(np.clip(np.searchsorted(knots, t, side="right") - 1, 0, knots.size - 2))
+                ta, tb = float(knots[k]), float(knots[k + 1])
+                slots = self._ensure([(("k", ta), ta), (("k", tb), tb)])
+                self._interval = (ta, tb, slots)
             th = (t - ta) / (tb - ta)
-            slots = self._ensure([(("k", ta), ta), (("k", tb), tb)])
             w = [1.0 - th, th]
         else:
             d = self.spacing

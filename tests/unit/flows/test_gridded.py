@@ -408,3 +408,15 @@ def test_a_sampler_called_again_gives_the_values_of_a_fresh_one():
     near[-1] = False
     assert np.isfinite(at(30.0)[0][near]).all()
     assert not np.array_equal(at(30.0)[0][near], GriddedFlow(make_ds()).velocity(x[near], y[near], 30.0)[0])
+
+
+def test_max_speed_of_successive_windows_is_that_of_a_fresh_flow():
+    # successive calls reuse the records of the latest window while t0 and t1 stay between
+    # the same records: each bound is the one a fresh flow gives (records' own times included)
+    rng = np.random.default_rng(5)
+    ds = make_ds()
+    flow = GriddedFlow(ds)
+    t0s = np.concatenate([T, rng.uniform(-5.0, 45.0, 200)])
+    for t0 in t0s:
+        for t1 in (t0, t0 + 0.5, t0 + 3.0, t0 + 12.0, *T[T >= t0]):
+            assert flow.max_speed(t0, t1) == GriddedFlow(ds).max_speed(t0, t1), (t0, t1)
