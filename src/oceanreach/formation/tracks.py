@@ -17,6 +17,7 @@ the search: the chosen points' segments are backtracked in full, and the search 
 
 from __future__ import annotations
 
+import numba as nb
 import numpy as np
 
 from oceanreach.levelset.start import nearest_edges
@@ -46,26 +47,38 @@ def disc_tracks(disc, points, times) -> np.ndarray:
     return np.ascontiguousarray(out.transpose(1, 0, 2))
 
 
+@nb.njit(cache=True)
+def _bilinear_kernel(fields, x0, y0, dx, dy, nx, ny, x, y, out):  # pragma: no cover - compiled
+    # out[q, p]: field q at point p, the finite corners weighted (NaN where none)
+    for p in range(x.size):
+        fx = min(max((x[p] - x0) / dx - 0.5, 0.0), nx - 1.0)
+        fy = min(max((y[p] - y0) / dy - 0.5, 0.0), ny - 1.0)
+        i = min(int(fx), nx - 2)
+        j = min(int(fy), ny - 2)
+        tx = fx - i
+        ty = fy - j
+        w00, w01 = (1 - tx) * (1 - ty), tx * (1 - ty)
+        w10, w11 = (1 - tx) * ty, tx * ty
+        for q in range(len(fields)):
+            f = fields[q]
+            num = 0.0
+            den = 0.0
+            for wk, v in ((w00, f[j, i]), (w01, f[j, i + 1]), (w10, f[j + 1, i]), (w11, f[j + 1, i + 1])):
+                ok = np.isfinite(v)
+                num += wk * v if ok else 0.0
+                den += wk if ok else 0.0
+            out[q, p] = num / den if den > 1e-12 else np.nan
+
+
 def _bilinear(grid, fields, x, y):
     # cell-centred fields at many points, weighting the finite corners only (NaN where none)
-    fx = np.clip((x - grid.x[0]) / grid.dx - 0.5, 0.0, grid.nx - 1.0)
-    fy = np.clip((y - grid.y[0]) / grid.dy - 0.5, 0.0, grid.ny - 1.0)
-    i = np.minimum(fx.astype(np.int64), grid.nx - 2)
-    j = np.minimum(fy.astype(np.int64), grid.ny - 2)
-    tx, ty = fx - i, fy - j
-    w = ((1 - tx) * (1 - ty), tx * (1 - ty), (1 - tx) * ty, tx * ty)
-    corners = ((j, i), (j, i + 1), (j + 1, i), (j + 1, i + 1))
-    out = []
-    for f in fields:
-        num = np.zeros_like(x)
-        den = np.zeros_like(x)
-        for wk, (jj, ii) in zip(w, corners, strict=True):
-            v = f[jj, ii]
-            ok = np.isfinite(v)
-            num += np.where(ok, wk * np.where(ok, v, 0.0), 0.0)
-            den += np.where(ok, wk, 0.0)
-        out.append(np.where(den > 1e-12, num / np.where(den > 1e-12, den, 1.0), np.nan))
-    return out
+    x = np.ascontiguousarray(x, dtype=float)
+    y = np.ascontiguousarray(y, dtype=float)
+    out = np.empty((len(fields), x.size))
+    _bilinear_kernel(tuple(np.asarray(f, dtype=float) for f in fields), float(grid.x[0]),
+                     float(grid.y[0]), float(grid.dx), float(grid.dy), int(grid.nx), int(grid.ny),
+                     x.ravel(), y.ravel(), out)
+    return [row.reshape(x.shape) for row in out]
 
 
 def _onto(grid, T, gx, gy, p, t, cell):
