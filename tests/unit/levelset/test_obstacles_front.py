@@ -243,3 +243,13 @@ def test_kept_steps_are_the_level_set_itself(monkeypatch, budget):
         # a block is the same cells of the frame
         np.testing.assert_array_equal(H._block(k, slice(10, 17), slice(40, 45)), H.frame(k)[10:17, 40:45])
     assert kinds["band"] > 2 * kinds["full"] > 0
+    # the few cells the backtracking asks for (a compiled path) are those of the whole field,
+    # at the kept times, between them and beyond them
+    rng = np.random.default_rng(2)
+    ts = np.concatenate([H.times[::7], rng.uniform(H.times[0] - 0.1, H.times[-1] + 0.1, 40)])
+    for t in ts:
+        whole = H.block(t, slice(None), slice(None))
+        for j, i in rng.integers(0, 97, (6, 2)):
+            np.testing.assert_array_equal(H.block(t, slice(j, j + 4), slice(i, i + 4)),
+                                          whole[j:j + 4, i:i + 4])
+        np.testing.assert_array_equal(H.block(t, slice(99, 101), slice(0, 3)), whole[99:101, 0:3])
