@@ -203,6 +203,31 @@ class _Axis:
         return i, (q - c[i]) / (c[i + 1] - c[i])
 
 
+class _Corners:
+    """The south-west corners (flat indices in a record plane) and bilinear weights of a
+    sampler's points, and the sea weights of the flow's first land mask (see
+    :func:`_bilinear_cached`)."""
+
+    def __init__(self) -> None:
+        self.calls = 0
+        self.flat = self.weights = self._sea = None
+        self.nx = 0
+
+    def find(self, iy, fy, ix, fx, nx: int) -> None:
+        n = iy.size
+        self.nx = nx
+        self.flat = np.empty(n, dtype=np.int64)
+        self.weights = np.empty((4, n))
+        _corner_weights(iy.reshape(-1), fy.reshape(-1), ix.reshape(-1), fx.reshape(-1), nx,
+                        self.flat, self.weights)
+
+    def sea(self, mask: np.ndarray) -> np.ndarray:
+        if self._sea is None:
+            self._sea = np.empty((2, self.flat.size))
+            _sea_weights(mask.reshape(-1), self.nx, self.flat, self.weights, self._sea)
+        return self._sea
+
+
 class GriddedFlow(Flow):
     """Velocity ``(u, v)`` on a rectilinear ``(time, y, x)`` grid, interpolated linearly.
 
@@ -491,47 +516,27 @@ class GriddedFlow(Flow):
                                                       (int(np.prod(shape[:-1])), shape[-1]))
         args = [np.broadcast_to(a, shape).reshape(plane) for a in (iy, fy, ix, fx)]
 
-        rows = args[0].strides[1] == 0 and args[1].strides[1] == 0
-        cached: list = []  # points off a lattice, sampled again: their corners and weights
+        # points off a lattice keep their corners and weights once sampled a second time
+        corners = None if args[0].strides[1] == 0 and args[1].strides[1] == 0 else _Corners()
 
         def at(t: float) -> tuple[np.ndarray, ...]:
             out = np.zeros((comps.size, *plane))
             terms = self._bracket(t)
-            if not rows and not cached and calls:
-                cached.extend(self._corners(*args))
-            calls.append(None)
+            if corners is not None:
+                corners.calls += 1
+                if corners.calls == 2:
+                    corners.find(*args, self._xc.size)
             for k, w in terms:
                 rec = self._record(k)
-                if cached and self._same_mask.get(k, False):
-                    flat, weights, nx = cached[:3]
-                    sea = self._sea_of(cached) if rec.shape[0] == 3 else _NO_SEA
-                    _bilinear_cached(rec.reshape(rec.shape[0], -1), comps, nx, flat, weights, sea,
-                                     w, out.reshape(comps.size, -1))
+                if corners is not None and corners.flat is not None and self._same_mask.get(k, False):
+                    sea = corners.sea(self._mask) if rec.shape[0] == 3 else _NO_SEA
+                    _bilinear_cached(rec.reshape(rec.shape[0], -1), comps, corners.nx, corners.flat,
+                                     corners.weights, sea, w, out.reshape(comps.size, -1))
                 else:
                     _bilinear_kernel(rec, comps, *args, w, out)
             return tuple(out.reshape((comps.size, *shape)))
 
-        calls: list = []
         return at
-
-    def _corners(self, iy, fy, ix, fx) -> list:
-        # the corners and weights of points sampled again and again (see _bilinear_cached)
-        nx = self._xc.size
-        n = iy.size
-        flat = np.empty(n, dtype=np.int64)
-        weights = np.empty((4, n))
-        _corner_weights(iy.reshape(-1), fy.reshape(-1), ix.reshape(-1), fx.reshape(-1), nx, flat,
-                        weights)
-        return [flat, weights, nx, None]
-
-    def _sea_of(self, cached: list) -> np.ndarray:
-        # the sea weights of the first record's mask at the cached points (computed once)
-        if cached[3] is None:
-            flat, weights, nx = cached[:3]
-            sea = np.empty((2, flat.size))
-            _sea_weights(self._mask.reshape(-1), nx, flat, weights, sea)
-            cached[3] = sea
-        return cached[3]
 
     def time_span(self) -> tuple[float, float]:
         """First and last record times as floats (``(-inf, inf)`` when steady)."""
