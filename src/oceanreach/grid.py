@@ -10,11 +10,26 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
+import numba as nb
 import numpy as np
 
 from oceanreach.errors import InvalidInput
 
 __all__ = ["Grid"]
+
+_NO_LAND = np.zeros((1, 1), dtype=np.bool_)
+
+
+@nb.njit(cache=True)
+def _dry(x, y, x0, y0, dx, dy, nx, ny, land, has_mask, out):  # pragma: no cover - compiled
+    # Grid.dry for flat arrays of points (NaN coordinates are outside)
+    for k in range(x.size):
+        fi = np.floor((x[k] - x0) / dx)
+        fj = np.floor((y[k] - y0) / dy)
+        if not (0.0 <= fi < nx and 0.0 <= fj < ny):
+            out[k] = True
+        else:
+            out[k] = has_mask and land[int(fj), int(fi)]
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
@@ -133,12 +148,13 @@ class Grid:
     def dry(self, x, y) -> np.ndarray:
         """For arrays of points: True where a point is in a land cell or outside the domain."""
         x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
-        i = np.floor((x - self.x[0]) / self.dx).astype(int)
-        j = np.floor((y - self.y[0]) / self.dy).astype(int)
-        out = (i < 0) | (i >= self.nx) | (j < 0) | (j >= self.ny)
-        if self.land is not None:
-            ok = ~out
-            out[ok] = self.land[j[ok], i[ok]]
+        if x.shape != y.shape:
+            x, y = np.broadcast_arrays(x, y)
+        out = np.empty(x.shape, dtype=bool)
+        land = self.land if self.land is not None else _NO_LAND
+        _dry(np.ascontiguousarray(x).reshape(-1), np.ascontiguousarray(y).reshape(-1),
+             float(self.x[0]), float(self.y[0]), float(self.dx), float(self.dy), self.nx, self.ny,
+             land, self.land is not None, out.reshape(-1))
         return out
 
     def is_water(self, x: float, y: float) -> bool:

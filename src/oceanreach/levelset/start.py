@@ -133,17 +133,6 @@ def _stencil(x, delta, lo, hi, pts):  # pragma: no cover - compiled
                 pts[c, q, k] = min(max(x[k, c] + delta * _OFFSETS[q, c], lo[c]), hi[c])
 
 
-@nb.njit(cache=True)
-def _dry_points(pts, x0, y0, dx, dy, land, dry):  # pragma: no cover - compiled
-    # Grid.dry at every point of the stencil: outside the domain or in a land cell
-    ny, nx = land.shape
-    for q in range(pts.shape[1]):
-        for k in range(pts.shape[2]):
-            i = int(np.floor((pts[0, q, k] - x0) / dx))
-            j = int(np.floor((pts[1, q, k] - y0) / dy))
-            dry[q, k] = i < 0 or i >= nx or j < 0 or j >= ny or land[j, i]
-
-
 @nb.njit(cache=True, inline="always")
 def _derivatives(u, v, dry, one_sided, ip, im, k, delta):  # pragma: no cover - compiled
     # (∂u, ∂v) along the axis of stencil points ip (+delta) and im (−delta) of ray k: central,
@@ -219,7 +208,6 @@ class _Characteristics:
         self.dry = np.zeros((5, M), dtype=np.bool_)
         self.lo = np.array([grid.x[0], grid.y[0]], dtype=float)
         self.hi = np.array([grid.x[1], grid.y[1]], dtype=float)
-        self.land = grid.land if grid.land is not None else np.zeros((1, 1), dtype=np.bool_)
 
     def __call__(self, x: np.ndarray, p: np.ndarray, t: float, speed: float):
         grid, pts, dry = self.grid, self.pts, self.dry
@@ -229,7 +217,7 @@ class _Characteristics:
         u = np.array(u, dtype=float).reshape(5, M)
         v = np.array(v, dtype=float).reshape(5, M)
         if grid.land is not None:
-            _dry_points(pts, grid.x[0], grid.y[0], grid.dx, grid.dy, self.land, dry)
+            dry = grid.dry(pts[0].ravel(), pts[1].ravel()).reshape(5, M)
         a = np.empty((M, 2))
         b = np.empty((M, 2))
         c, q, k = _characteristics(u, v, dry, grid.land is not None, grid.has_land, p, speed,
