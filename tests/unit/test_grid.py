@@ -14,7 +14,8 @@ def test_dry_points_are_outside_the_domain_or_on_land():
     want = [False, True, True, False, False, True, True, True, True, True]
     np.testing.assert_array_equal(grid.dry(x, y), want)
     # broadcast shapes, and a grid without land: outside only
-    assert grid.dry(np.array([[2.5], [4.5]]), np.array([1.5, 3.5])).tolist() == [[True, False], [False, False]]
+    got = grid.dry(np.array([[2.5], [4.5]]), np.array([1.5, 3.5]))
+    assert got.tolist() == [[True, False], [False, False]]
     open_sea = orc.Grid(x=(0.0, 6.0), y=(0.0, 4.0), shape=(6, 4))
     np.testing.assert_array_equal(open_sea.dry(x, y), [False, False, False, False, False, True, True,
                                                        True, True, True])
