@@ -21,7 +21,7 @@ import numba as nb
 import numpy as np
 
 from oceanreach.levelset.start import nearest_edges
-from oceanreach.planning.backtrack import arrival_gradient, into_water_many
+from oceanreach.planning.backtrack import _bilinear_one, arrival_gradient, into_water_many
 
 __all__ = ["disc_tracks", "field_tracks"]
 
@@ -49,25 +49,15 @@ def disc_tracks(disc, points, times) -> np.ndarray:
 
 @nb.njit(cache=True)
 def _bilinear_kernel(fields, x0, y0, dx, dy, nx, ny, x, y, out):  # pragma: no cover - compiled
-    # out[q, p]: field q at point p, the finite corners weighted (NaN where none)
+    # out[q, p]: field q at point p, the finite corners weighted (NaN where none), as the
+    # backtracking interpolates at one point
     for p in range(x.size):
         fx = min(max((x[p] - x0) / dx - 0.5, 0.0), nx - 1.0)
         fy = min(max((y[p] - y0) / dy - 0.5, 0.0), ny - 1.0)
         i = min(int(fx), nx - 2)
         j = min(int(fy), ny - 2)
-        tx = fx - i
-        ty = fy - j
-        w00, w01 = (1 - tx) * (1 - ty), tx * (1 - ty)
-        w10, w11 = (1 - tx) * ty, tx * ty
         for q in range(len(fields)):
-            f = fields[q]
-            num = 0.0
-            den = 0.0
-            for wk, v in ((w00, f[j, i]), (w01, f[j, i + 1]), (w10, f[j + 1, i]), (w11, f[j + 1, i + 1])):
-                ok = np.isfinite(v)
-                num += wk * v if ok else 0.0
-                den += wk if ok else 0.0
-            out[q, p] = num / den if den > 1e-12 else np.nan
+            out[q, p] = _bilinear_one(fields[q], j, i, fx - i, fy - j)
 
 
 def _bilinear(grid, fields, x, y):
