@@ -82,6 +82,8 @@ CASES = [
     ("formation without followers", GOOD + FORMATION.replace(
         "followers: [{name: a, start: [0.35, 0.5]}, {name: b, start: [0.325, 0.54]}]", "followers: []"),
      "formations[0].followers = []: list should have at least 1 item"),
+    ("formation slowing to the full speed", GOOD + FORMATION.replace("N: 3", "N: 3\n    slow: [0.9, 1.0]"),
+     "formations[0].slow[1] = 1.0: must be less than 1"),
     ("follower outside the domain", GOOD + FORMATION.replace("start: [0.35, 0.5]", "start: [3.0, 0.5]"),
      "formations[0].followers[0].start = [3, 0.5]: outside the domain"),
     ("bad preset", GOOD + "planning: {preset: fastest}\n",

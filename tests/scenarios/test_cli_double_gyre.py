@@ -34,7 +34,7 @@ def test_run_writes_summary_routes_and_figure(run):
     assert vehicle["duration"] == pytest.approx(vehicle["arrival_time"] - vehicle["t0"], abs=1e-15)
     with (out / "routes.csv").open() as fh:
         rows = list(csv.reader(fh))
-    assert rows[0] == ["vehicle", "t", "x", "y", "heading"]
+    assert rows[0] == ["vehicle", "t", "x", "y", "heading", "speed"]
     assert float(rows[1][1]) == 0.0 and float(rows[-1][1]) == pytest.approx(vehicle["arrival_time"])
     assert (out / "plan.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert not list(out.parent.glob(".*"))  # no temporary file or folder left behind

@@ -59,7 +59,7 @@ def test_geojson_gpx_and_csv_agree_in_lon_lat(open_sea):
     assert np.all(np.diff(times) > np.timedelta64(0, "ms"))
     with (open_sea / "routes.csv").open() as fh:
         rows = list(csv.DictReader(fh))
-    assert list(rows[0]) == ["vehicle", "t", "x", "y", "heading", "lon", "lat", "bearing"]
+    assert list(rows[0]) == ["vehicle", "t", "x", "y", "heading", "lon", "lat", "bearing", "speed"]
     assert float(rows[0]["lon"]) == pytest.approx(lon[0], abs=1e-6)
     assert float(rows[-1]["lat"]) == pytest.approx(lat[-1], abs=1e-6)
     t = np.array([float(r["t"]) for r in rows])

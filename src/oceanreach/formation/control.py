@@ -26,6 +26,7 @@ inside each interval, on each candidate's optimal segment (:mod:`.tracks`).
 
 from __future__ import annotations
 
+import functools
 import itertools
 import time as _time
 from dataclasses import dataclass, field, replace
@@ -183,7 +184,7 @@ class _Front:
             self.disc = StartFront(start=tuple(map(float, y)), t0=t0, tau=t1 - t0, speed=speed,
                                    times=times, xs=xs, ps=ps)
             pts = _resample(self.disc.polygon, spacing, closed=True)
-            keep = np.array([grid.contains(px, py) and grid.is_water(px, py) for px, py in pts])
+            keep = ~grid.dry(pts[:, 0], pts[:, 1])
             for ob in obstacles:
                 keep &= ob.signed_distance(pts[:, 0], pts[:, 1], t1) > margin
             self.points = self._off_land(self._wet_rays(grid, pts[keep]))
@@ -201,8 +202,7 @@ class _Front:
         pts = [_resample(np.asarray(line), spacing, closed=False) for line in lines if len(line) > 1]
         pts = np.vstack(pts) if pts else np.zeros((0, 2))
         if pts.shape[0]:
-            inside = np.array([sub.is_water(px, py) for px, py in pts])
-            pts = pts[inside]
+            pts = pts[~sub.dry(pts[:, 0], pts[:, 1])]
         self.points = self._off_land(pts)
 
     def _wet_rays(self, grid, pts: np.ndarray) -> np.ndarray:
@@ -217,6 +217,9 @@ class _Front:
         # candidates on land the grid does not hold (keep_out would move them) are no candidates
         if self.keep_out is None or len(pts) == 0:
             return pts
+        on_land = getattr(self.keep_out, "on_land", None)
+        if on_land is not None:
+            return pts[~np.asarray(on_land(pts[:, 0], pts[:, 1]), dtype=bool)]
         keep = np.array([np.array_equal(np.asarray(self.keep_out(p), dtype=float), p) for p in pts])
         return pts[keep]
 
@@ -234,6 +237,31 @@ class _Front:
             return Route(t=t, xy=xy, heading=heading, speed=self.disc.speed, start=tuple(xy[0]),
                          goal=tuple(map(float, z)), t0=self.t0, arrival_time=self.t1, name=name)
         return backtrack(self.result, tuple(map(float, z)), self.t1, name=name, keep_out=self.keep_out)
+
+
+class _Fronts:
+    """A vehicle's fronts over one interval at its speed and at the slower speeds it may take
+    (Remark 3), searched as one set of points; each point's track and segment are its front's."""
+
+    def __init__(self, fronts):
+        self.fronts = [f for f in fronts if len(f.points)] or fronts[:1]
+        self.points = np.vstack([f.points for f in self.fronts])
+        self.owner = np.concatenate([np.full(len(f.points), i) for i, f in enumerate(self.fronts)])
+        self.exact = all(f.exact for f in self.fronts)
+
+    def tracks(self, index, times) -> np.ndarray:
+        """Positions (n, S, 2) at ``times`` on the segments ending at the points ``index``."""
+        index = np.asarray(index, dtype=int)
+        out = np.empty((len(index), np.size(times), 2))
+        for i, f in enumerate(self.fronts):
+            sel = self.owner[index] == i
+            if sel.any():
+                out[sel] = f.tracks(self.points[index[sel]], times)
+        return out
+
+    def segment(self, i: int, z, name: str) -> Route:
+        """The segment to the point ``i`` (at ``z``, its track's end)."""
+        return self.fronts[self.owner[i]].segment(z, name)
 
 
 def _times(t0: float, t_arrival: float, N, times) -> np.ndarray:
@@ -258,7 +286,7 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
                    d_max: float = np.inf, fallback: str = "relax", settings=None, obstacles=(),
                    spacing: float | None = None, samples_per_interval: int = 40,
                    reference: str = "leader", progress=None, keep_out=None, along: int = 0,
-                   regroup: bool = False, max_delay: float = 0.25) -> FormationResult:
+                   regroup: bool = False, max_delay: float = 0.25, slow=()) -> FormationResult:
     """Algorithm 1: the leader's time-optimal route, and followers that keep the pattern.
 
     Parameters
@@ -307,6 +335,14 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
         many regroups as planned optimisations, and the leader may arrive at most
         ``max_delay`` × its optimal duration late (a group that cannot pass a narrow passage
         together stops waiting). Only when that fails too does ``fallback`` apply.
+    slow : sequence of float
+        Remark 3, relaxing time-optimality for a better formation: fractions in (0, 1) of each
+        vehicle's speed at which it may also go through an interval. Each follower's fronts at
+        those speeds are searched with its full-speed front (and, in a regroup, the leader's),
+        so a vehicle that is ahead can hold back; a vehicle on a slowed segment goes at that
+        speed for the whole interval, and its route's ``speeds`` schedule records it. The
+        fraction a full interval's lag is worth is about ``d_max / (F × interval)``: values
+        near 1 matter. Default ``()``: every segment is time-optimal (Eq. 17 as written).
     """
     wall0 = _time.perf_counter()
     settings = resolve_settings(settings)
@@ -321,6 +357,14 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
     if not (max_delay >= 0.0):
         raise InvalidInput(f"max_delay = {max_delay!r}: need a number >= 0 (a fraction of the "
                            "leader's optimal duration)")
+    slow = () if slow is None else slow
+    try:
+        slow = tuple(float(a) for a in np.atleast_1d(np.asarray(slow, dtype=float)))
+    except (TypeError, ValueError):
+        raise InvalidInput(f"slow = {slow!r}: need fractions of the speed in (0, 1)") from None
+    if not all(0.0 < a < 1.0 for a in slow):
+        raise InvalidInput(f"slow = {list(slow)!r}: each fraction of the speed must be in (0, 1) "
+                           "(1 is the full speed, always searched)")
     check_flow_and_grid(flow, grid)
     followers = [grid.check_point(f"followers[{k}]", p) for k, p in enumerate(followers)]
     if not followers:
@@ -382,11 +426,27 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
         if progress is not None and k_opt:
             progress(k_opt, len(T))
         w0 = _time.perf_counter()
-        fronts = [_Front(flow, grid, tuple(where[k]), t_prev, t_next, float(speeds[k + 1]),
-                         settings, obstacles, spacing, keep_out) for k in range(len(followers))]
+        fronts = [_Fronts([_Front(flow, grid, tuple(where[k]), t_prev, t_next, a * float(speeds[k + 1]),
+                                  settings, obstacles, spacing, keep_out) for a in (1.0, *slow)])
+                  for k in range(len(followers))]
         sub = t_prev + (t_next - t_prev) * np.arange(1, along + 2) / (along + 1)
         sub[-1] = t_next
-        tracks = [f.tracks(f.points, sub) for f in fronts] if along else None
+        # the candidates' tracks, computed when a search needs them: a point farther than the
+        # upper bound from the leader's end point is no candidate (NaN rows are pruned)
+        tracks = [np.full((len(f.points), sub.size, 2), np.nan) for f in fronts] if along else None
+        filled = [0] * len(fronts)
+
+        def ensure(end, hi, fronts=fronts, tracks=tracks, filled=filled, sub=sub):
+            for k, f in enumerate(fronts):
+                todo = np.isnan(tracks[k][:, -1, 0])
+                if filled[k]:  # a second need (a regroup, a relaxation): all the rest at once
+                    need = np.flatnonzero(todo)
+                else:
+                    d = np.hypot(f.points[:, 0] - end[0], f.points[:, 1] - end[1])
+                    need = np.flatnonzero(todo & (d <= hi))
+                if need.size:
+                    tracks[k][need] = f.tracks(need, sub)
+                    filled[k] += 1
         fronts_wall = _time.perf_counter() - w0
         L = route_L.position_at(t_next)
         L_track = route_L.position_at(sub)
@@ -405,21 +465,24 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
             ends = fronts[k].points if tracks is None else tracks[k][:, -1]
             i = int(np.flatnonzero((ends == z).all(axis=1))[0])
             if (k, i) not in segs:
-                segs[(k, i)] = fronts[k].segment(z, name=f"follower-{k + 1}")
+                segs[(k, i)] = fronts[k].segment(i, z, name=f"follower-{k + 1}")
             return i, segs[(k, i)]
 
         def run(lo, hi, L=L, L_track=L_track, fronts=fronts, tracks=tracks, keep=keep, tie=tie,
-                sub=sub, segs=segs):
+                sub=sub, segs=segs, probe=False):
             # with tracks, the chosen combination's bounds are checked on its backtracked
             # segments themselves (the tracks follow the arrival field, which two optimal ways
             # round an island can tell apart from the backtracking); where they fail, the
             # candidates' tracks become the segments' positions and the search is done again.
             # After VERIFY rounds, the search is made among the candidates whose segments are
-            # known
+            # known. A probe (the regroup's scan of the leader's points) takes the tracks as
+            # they are
+            if tracks is not None:
+                ensure(L_track[-1], hi)
             for _ in range(VERIFY):
                 res = finder(score, L, [f.points for f in fronts], lo, hi, keep=keep, tie=tie,
                              tracks=tracks, leader_track=L_track if tracks is not None else None)
-                if tracks is None or res.points is None:
+                if tracks is None or res.points is None or probe:
                     return res
                 true = []
                 for k in range(len(fronts)):
@@ -444,15 +507,21 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
                            "candidates": list(res.candidates)})
             if regroup:
                 w1 = _time.perf_counter()
-                lead = _Front(flow, grid, tuple(L_now), t_prev, t_next, float(speeds[0]), settings,
-                              obstacles, spacing, keep_out)
-                got = _regroup(run, lead, sub if along else None, L, d_min, d_max,
-                               float(speeds[0]) * (t_next - t_prev))
+                lead = _Fronts([_Front(flow, grid, tuple(L_now), t_prev, t_next, a * float(speeds[0]),
+                                       settings, obstacles, spacing, keep_out) for a in (1.0, *slow)])
+
+                def verified(j, lead=lead, sub=sub, run=run):
+                    # the pattern along the leader's own segment, not its track
+                    z = lead.points[j]
+                    seg = lead.segment(j, z, name="leader")
+                    res_z = run(d_min, d_max, L=z, L_track=seg.position_at(sub), tie=0.0) if along \
+                        else run(d_min, d_max, L=z)
+                    return (seg, res_z) if res_z.points is not None else None
+
+                got = _regroup(functools.partial(run, probe=True), lead, sub if along else None, L,
+                               d_min, d_max, float(speeds[0]) * (t_next - t_prev), verified)
                 if got is not None:
-                    z, res_z = got
-                    seg = lead.segment(z, name="leader")
-                    if along:  # the pattern along the leader's own segment, not its track
-                        res_z = run(d_min, d_max, L=z, L_track=seg.position_at(sub), tie=0.0)
+                    seg, res_z = got
                     z = tuple(map(float, seg.xy[-1]))
                     # what the leader gained on its goal over the interval (the interval itself
                     # on its plan; 0 had it stood still). A regroup may cost the leader at most
@@ -572,30 +641,42 @@ def _within(P: np.ndarray, lo: float, hi: float) -> bool:
     return bool(np.all((d[:, a, b] >= lo) & (d[:, a, b] <= hi)))
 
 
-def _regroup(run, lead: _Front, sub, L, d_min: float, d_max: float, reach: float):
+def _regroup(run, lead: _Fronts, sub, L, d_min: float, d_max: float, reach: float, verified):
     """Remark 8, when the followers cannot keep the pattern with the leader where its plan has
     it: the leader's own short-term front is searched too. Every point of it is tried as the
     leader's; the one kept minimises ``γ + |z − L| / reach`` (the pattern's score plus how far
     the leader strays from its plan, against the distance it can go through the water in the
-    interval). Returns (z, search result) or None when no point of the
-    leader's front makes the bounds feasible either."""
+    interval), among those that ``verified(j)`` accepts (``j`` the point's index; the pattern
+    checked on the leader's backtracked segment, which its track only approximates). Returns
+    what ``verified`` returned for that point, or None when no point of the leader's front makes the bounds
+    feasible (or none of the best ``VERIFY`` passes the check)."""
     pts = lead.points
     if len(pts) == 0:
         return None
-    tr = lead.tracks(pts, sub) if sub is not None else None
+    tr = lead.tracks(np.arange(len(pts)), sub) if sub is not None else None
     scale = max(reach, 1e-300)
     cost = np.hypot(pts[:, 0] - L[0], pts[:, 1] - L[1]) / scale
-    best, best_z = np.inf, None
-    for j in np.argsort(cost):
-        if cost[j] >= best:  # the score is >= 0: no later point can do better
-            break
-        res = run(d_min, d_max, L=pts[j], L_track=tr[j] if tr is not None else None, tie=0.0)
-        if res.points is not None and res.score + cost[j] < best:
-            best, best_z = res.score + cost[j], j
-    if best_z is None:
-        return None
-    z = pts[best_z]
-    return z, run(d_min, d_max, L=z, L_track=tr[best_z] if tr is not None else None)
+    order = np.argsort(cost)
+    scores, refused = {}, set()
+    for _ in range(VERIFY):
+        best, best_j = np.inf, None
+        for j in order:
+            if cost[j] >= best:  # the score is >= 0: no later point can do better
+                break
+            if j in refused:
+                continue
+            if j not in scores:
+                res = run(d_min, d_max, L=pts[j], L_track=tr[j] if tr is not None else None, tie=0.0)
+                scores[j] = res.score if res.points is not None else np.inf
+            if scores[j] + cost[j] < best:
+                best, best_j = scores[j] + cost[j], j
+        if best_j is None:
+            return None
+        got = verified(best_j)
+        if got is not None:
+            return got
+        refused.add(best_j)
+    return None
 
 
 def _relaid(t_from: float, t_arrival: float, interval: float) -> list:
@@ -611,25 +692,32 @@ def _cut(route: Route, ta: float, tb: float) -> Route:
     t = np.concatenate([[ta], route.t[inner], [tb]])
     xy = route.position_at(t)
     j = np.clip(np.searchsorted(route.t, t, side="right") - 1, 0, route.t.size - 1)
-    return Route(t=t, xy=xy, heading=route.heading[j], speed=route.speed, start=tuple(xy[0]),
+    return Route(t=t, xy=xy, heading=route.heading[j], speed=route.speed,
+                 speeds=None if route.speeds is None else route.speed_at(t), start=tuple(xy[0]),
                  goal=tuple(xy[-1]), t0=ta, arrival_time=tb, name=route.name,
                  clearances=route.clearances)
 
 
 def _join(segments, start, speed, name, t0) -> Route:
-    """Eq. (18): a follower's route as the union of its segments."""
+    """Eq. (18): a follower's route as the union of its segments (with a speed schedule when
+    some segment goes slower than ``speed``)."""
     t = [segments[0].t]
     xy = [segments[0].xy]
     hd = [segments[0].heading]
+    sp = [segments[0].speed_at(segments[0].t)]
     for s in segments[1:]:
         t.append(s.t[1:])
         xy.append(s.xy[1:])
         hd.append(s.heading[1:])
+        sp[-1][-1] = s.speed_at(s.t[0])  # from the junction on, the next segment's speed
+        sp.append(s.speed_at(s.t[1:]))
+    speeds = np.concatenate(sp)
     clear = ()
     if segments[0].clearances:
         clear = tuple(min((s.clearances[j] for s in segments), key=lambda c: c.distance)
                       for j in range(len(segments[0].clearances)))
     route = Route(t=np.concatenate(t), xy=np.concatenate(xy), heading=np.concatenate(hd),
-                  speed=speed, start=tuple(map(float, start)), goal=tuple(map(float, segments[-1].xy[-1])),
+                  speed=speed, speeds=speeds if np.any(speeds != speed) else None,
+                  start=tuple(map(float, start)), goal=tuple(map(float, segments[-1].xy[-1])),
                   t0=t0, arrival_time=float(segments[-1].arrival_time), name=name, clearances=clear)
     return replace(route, info={"segments": segments})

@@ -322,7 +322,8 @@ class Coastline:
         nearest point of the coast, then ``margin`` metres further into the sea (where another
         coast lies across a narrower gap, to the nearest point ``margin`` metres off both);
         points in the sea are returned as they are. The backtracking of routes takes it
-        (``keep_out``), so a route stays off the polygons, not only off the grid's land cells."""
+        (``keep_out``), so a route stays off the polygons, not only off the grid's land cells.
+        Its attribute ``on_land(x, y)`` tells, for arrays of points, which are inside land."""
         P = self._in(proj)
 
         def off(point, part, extras):
@@ -356,6 +357,7 @@ class Coastline:
                 out = off(point, piece, (0.0, margin, 4 * margin))
             return p if out is None else out
 
+        keep_out.on_land = lambda x, y: shapely.contains_xy(P.land, x, y)
         return keep_out
 
     def detour(self, route: Route, proj: LocalProjection | None = None, margin: float = 20.0,

@@ -87,6 +87,8 @@ class _Track:
             return release + np.round((np.asarray(s, dtype=float) - t_ref) * 1e3).astype("timedelta64[ms]")
 
         self.times = _iso(date(t))
+        # a speed schedule (a formation's vehicle slowing down): the speed from each vertex on
+        self.speeds = None if route.speeds is None else [float(v) for v in route.speed_at(t)]
         self.departure, self.arrival = _iso(date([route.t0, route.arrival_time]))
         self.route = route
 
@@ -115,8 +117,10 @@ def write_geojson(path, routes: Route | Sequence[Route], projection: LocalProjec
     One LineString Feature per route, with properties ``name``, ``speed_m_s``,
     ``start_lon``, ``start_lat``, ``goal_lon``, ``goal_lat``, ``departure`` and ``arrival``
     (ISO 8601 UTC), ``duration_s``, ``length_m`` and ``coordTimes`` (one ISO time per vertex,
-    the convention of togeojson and Mapbox); then a Point Feature for each route's start and goal
-    (properties ``name``, ``route``, ``role`` "start"/"goal", ``time``).
+    the convention of togeojson and Mapbox), and for a route with a speed schedule
+    ``coordSpeeds_m_s`` (the speed through the water from each vertex on); then a Point
+    Feature for each route's start and goal (properties ``name``, ``route``, ``role``
+    "start"/"goal", ``time``).
 
     Parameters
     ----------
@@ -150,6 +154,7 @@ def write_geojson(path, routes: Route | Sequence[Route], projection: LocalProjec
                 "departure": tr.departure, "arrival": tr.arrival,
                 "duration_s": float(r.duration), "length_m": float(r.length),
                 "coordTimes": tr.times,
+                **({"coordSpeeds_m_s": tr.speeds} if tr.speeds is not None else {}),
             },
         })
         points.append(_point(tr.start, name=f"{r.name} start", route=str(r.name), role="start",

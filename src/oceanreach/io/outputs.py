@@ -45,18 +45,23 @@ def write_summary(path, *, scenario: str, units: dict, routes: Sequence[Route], 
 def write_routes_csv(path, routes: Sequence[Route], *, projection=None) -> None:
     """``routes.csv`` with header ``vehicle,t,x,y,heading`` (heading in radians from +x); with
     a ``projection`` (geographic runs: x, y in metres, t in seconds from the scenario's start
-    date) also ``lon,lat`` (degrees) and ``bearing`` (degrees clockwise from true north)."""
+    date) also ``lon,lat`` (degrees) and ``bearing`` (degrees clockwise from true north); then
+    ``speed``, the speed through the water from that point on (below the vehicle's speed
+    where a formation's vehicle slows down to keep the pattern)."""
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
-    w.writerow(["vehicle", "t", "x", "y", "heading"] + (["lon", "lat", "bearing"] if projection else []))
+    w.writerow(["vehicle", "t", "x", "y", "heading"] + (["lon", "lat", "bearing"] if projection else [])
+               + ["speed"])
     for r in routes:
         if projection is not None:
             lon, lat = projection.inverse(r.xy[:, 0], r.xy[:, 1])
             bearing = projection.bearing(r.heading, r.xy[:, 0], r.xy[:, 1])
+        speed = r.speed_at(r.t)
         for k, (t, (x, y), h) in enumerate(zip(r.t, r.xy, r.heading, strict=True)):
             row = [r.name, f"{t:.10g}", f"{x:.10g}", f"{y:.10g}", f"{h:.10g}"]
             if projection is not None:
                 row += [f"{lon[k]:.7f}", f"{lat[k]:.7f}", f"{bearing[k]:.3f}"]
+            row.append(f"{speed[k]:.10g}")
             w.writerow(row)
     with atomic_write(path) as fh:
         fh.write(buf.getvalue())

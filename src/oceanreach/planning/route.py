@@ -25,6 +25,10 @@ class Route:
         radians counter-clockwise from +x.
     speed : float
         Speed through the water (the vehicle always goes at full speed on an optimal route).
+    speeds : ndarray, shape (n,), or None
+        A speed schedule, for routes that go slower than ``speed`` in places (a formation's
+        vehicles that slow down to keep the pattern, Remark 3): ``speeds[k]`` is the speed
+        through the water from ``t[k]`` to ``t[k + 1]``. None: ``speed`` throughout.
     start, goal : (float, float)
     t0 : float
         Release time.
@@ -50,6 +54,7 @@ class Route:
     goal: tuple[float, float]
     t0: float
     arrival_time: float
+    speeds: np.ndarray | None = None
     miss_distance: float = float("nan")
     unique: bool = True
     clearances: tuple = ()
@@ -83,6 +88,15 @@ class Route:
         cos, sin = self._unit_heading
         return np.arctan2(np.interp(t, self.t, sin), np.interp(t, self.t, cos))
 
+    def speed_at(self, t) -> np.ndarray:
+        """Speed through the water at times ``t`` (the schedule's value from the last point
+        at or before ``t``)."""
+        t = np.asarray(t, dtype=float)
+        if self.speeds is None:
+            return np.full(t.shape, float(self.speed))
+        k = np.clip(np.searchsorted(self.t, t, side="right") - 1, 0, self.t.size - 1)
+        return np.asarray(self.speeds, dtype=float)[k]
+
     def position_at(self, t) -> np.ndarray:
         """Position at times ``t`` (linear between stored points), shape (..., 2)."""
         t = np.asarray(t, dtype=float)
@@ -95,6 +109,7 @@ class Route:
             "start": [float(v) for v in self.start],
             "goal": [float(v) for v in self.goal],
             "speed": float(self.speed),
+            **({"min_speed": float(np.min(self.speeds))} if self.speeds is not None else {}),
             "t0": float(self.t0),
             "arrival_time": float(self.arrival_time),
             "duration": self.duration,

@@ -128,9 +128,12 @@ def _routes(summary: dict, rows: dict) -> dict:
         v = info.get(name.removesuffix("-blind"))
         if v is None:
             continue
-        a = np.array([[float(r["t"]), float(r["x"]), float(r["y"]), float(r["heading"])] for r in rs])
-        out[name] = Route(t=a[:, 0], xy=a[:, 1:3], heading=a[:, 3], speed=v["speed"], start=tuple(v["start"]),
-                          goal=tuple(v["goal"]), t0=v["t0"], arrival_time=a[-1, 0], name=name)
+        a = np.array([[float(r["t"]), float(r["x"]), float(r["y"]), float(r["heading"]),
+                       float(r.get("speed") or v["speed"])] for r in rs])
+        speeds = a[:, 4] if np.any(a[:, 4] != v["speed"]) else None
+        out[name] = Route(t=a[:, 0], xy=a[:, 1:3], heading=a[:, 3], speed=v["speed"], speeds=speeds,
+                          start=tuple(v["start"]), goal=tuple(v["goal"]), t0=v["t0"],
+                          arrival_time=a[-1, 0], name=name)
     return out
 
 

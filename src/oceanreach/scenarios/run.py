@@ -10,7 +10,8 @@ Files in ``out``:
     Units, every route's summary (durations, lengths, miss distances, clearances), the
     obstacle comparison, formations (γ, sides, optimisations), solver statistics.
 ``routes.csv``
-    ``vehicle,t,x,y,heading``; obstacle-blind routes carry the suffix ``-blind``, members of
+    ``vehicle,t,x,y,heading`` (``lon,lat,bearing`` in geographic runs), ``speed`` (through
+    the water, from each point on); obstacle-blind routes carry the suffix ``-blind``, members of
     a formation are named ``FORMATION/NAME`` (leader first, in the polygon's cyclic order).
 ``reach.nc``
     CF-1.8 NetCDF: the arrival-time field of every forward solve and reachability fronts as
@@ -234,7 +235,7 @@ def _formation(problem: Problem, f: S.Formation, settings, report, keep_out=None
         followers=starts, speed=speed, t0=f.leader.release, N=f.N, times=f.times, score=score,
         d_min=f.d_min, d_max=np.inf if f.d_max is None else f.d_max, fallback=f.fallback,
         settings=settings, obstacles=problem.obstacles, reference=f.reference, keep_out=keep_out,
-        along=f.along, regroup=f.regroup, max_delay=f.max_delay,
+        along=f.along, regroup=f.regroup, max_delay=f.max_delay, slow=f.slow,
         progress=report.count(f"formation {f.name}: {1 + len(f.followers)} vehicles, pattern optimisations"))
     names = [f.leader.name] + [m.name for m in f.followers]
     routes = [replace(r, name=f"{f.name}/{n}") for r, n in zip(group.routes, names, strict=True)]

@@ -338,6 +338,9 @@ class Formation(Section):
     along: Annotated[int, Field(ge=0)] = 0  # sub-times per interval where bounds and γ are checked
     regroup: Flag = False  # the leader's front is searched too when the followers cannot keep up
     max_delay: Annotated[float, Field(ge=0)] = 0.25  # regroups' delay, a fraction of the leader's time
+    # fractions of the speed the vehicles may also take in an interval (Remark 3); [] keeps every
+    # segment time-optimal
+    slow: list[Annotated[float, Field(gt=0, lt=1)]] = []
     baseline: Flag = False  # also run the local predictor-corrector scheme (Appendix B)
 
     @model_validator(mode="after")

@@ -279,3 +279,72 @@ def test_a_regroup_from_where_the_goal_cannot_be_reached_in_time_is_not_taken(mo
     assert not any(o.regrouped for o in g.optimisations) and any(o.relaxed for o in g.optimisations)
     assert any(e.get("leader_goal_unreachable") for e in g.events)
     assert g.leader.arrival_time == g.optimisations[-1].t
+
+
+def test_followers_ahead_slow_down_to_keep_the_pattern():
+    """Remark 3: followers twice as fast as the leader, in still water. At their full speed
+    their fronts are twice as far out as the leader goes, so no point keeps the triangle; at
+    half their speed the triangle translates rigidly with the leader, and the search finds
+    that: offsets kept within the fronts' sampling, every follower segment at 10, and each
+    follower's open-loop simulation with its heading and speed schedule ends where its route
+    does."""
+    from dataclasses import replace
+
+    from oceanreach.planning.simulate import miss_distance
+
+    still = orc.flows.Uniform(u=0.0, v=0.0)
+    kw = dict(leader_start=LEADER, leader_goal=(0.8, 0.8), followers=FOLLOWERS,
+              speed=(10.0, 20.0, 20.0), N=4, d_max=0.15)
+    fast = plan_formation(still, GRID, **kw)
+    slowed = plan_formation(still, GRID, slow=(0.75, 0.5), **kw)
+    assert fast.gamma_max > 0.5 and all(r.speeds is None for r in fast.followers)  # (measured 0.74)
+    offsets0 = np.array(FOLLOWERS) - np.array(LEADER)
+    for r, o0 in zip(slowed.followers, offsets0, strict=True):
+        off = r.position_at(slowed.t) - slowed.leader.position_at(slowed.t)
+        assert np.max(np.hypot(*(off - o0).T)) < 0.5 * H
+        np.testing.assert_array_equal(r.speed_at(r.t), 10.0)
+        assert r.speed == 20.0 and r.summary()["min_speed"] == 10.0
+        # (measured 0.083 and 0.097 cells: the headings turn between two points at each
+        # junction); at the full speed throughout it would end 0.85 beyond
+        assert miss_distance(r, still) < 0.15 * H
+        assert miss_distance(replace(r, speeds=None), still) > 0.8
+    assert slowed.gamma_max < 0.03  # (measured 0.020)
+    assert slowed.leader.speeds is None and slowed.leader.arrival_time == fast.leader.arrival_time
+
+
+@pytest.mark.parametrize("slow", [(1.0,), (0.0,), (0.5, float("nan")), ("fast",)])
+def test_slow_must_be_fractions_of_the_speed(slow):
+    with pytest.raises(orc.InvalidInput, match=r"slow = .*fraction"):
+        plan_formation(orc.flows.Uniform(), GRID, leader_start=LEADER, leader_goal=(0.8, 0.8),
+                       followers=FOLLOWERS, speed=20.0, N=3, slow=slow)
+
+
+def test_a_regroup_takes_the_best_leader_point_that_its_own_segment_confirms():
+    """The leader's points are scanned on their tracks; the best one is checked on the leader's
+    backtracked segment. When that check refuses it, the next best is taken (not none)."""
+    from types import SimpleNamespace
+
+    from oceanreach.formation.control import _regroup
+    from oceanreach.formation.search import SearchResult
+
+    pts = np.array([[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [3.0, 0.0]])
+    lead = SimpleNamespace(points=pts, tracks=None)
+    scores = {0.0: 0.5, 1.0: 0.1, 2.0: 0.2, 3.0: np.inf}  # by the point's x
+
+    def run(lo, hi, L, L_track=None, tie=0.0):
+        g = scores[float(L[0])]
+        return SearchResult(points=None if np.isinf(g) else np.zeros((2, 2)), score=g, candidates=(1, 1),
+                            combinations=1, feasible=int(np.isfinite(g)), wall_s=0.0)
+
+    asked = []
+
+    def verified(j):
+        asked.append(j)
+        return None if j == 1 else ("segment", j)
+
+    # cost = distance from the plan's point (0, 0) / reach 10: scores + costs 0.5, 0.2, 0.4, inf
+    assert _regroup(run, lead, None, (0.0, 0.0), 0.0, 1.0, 10.0, verified) == ("segment", 2)
+    assert asked == [1, 2]
+    asked.clear()
+    assert _regroup(run, lead, None, (0.0, 0.0), 0.0, 1.0, 10.0, lambda j: asked.append(j)) is None
+    assert asked == [1, 2, 0]  # every feasible point refused: no regroup

@@ -192,6 +192,20 @@ def test_keep_off_moves_a_point_on_land_just_into_the_sea(cebu):
     assert np.array_equal(keep_off(sea), sea)
 
 
+def test_keep_off_tells_which_points_it_would_move(cebu):
+    """``keep_off(...).on_land(x, y)``, for arrays of points, is true exactly where the function
+    moves a point (the formation's candidates on land are dropped with it)."""
+    proj = CEBU.projection
+    keep_off = cebu.keep_off(proj, margin=50.0)
+    rng = np.random.default_rng(7)
+    lon, lat = rng.uniform(123.3, 124.6, 400), rng.uniform(9.4, 11.3, 400)
+    x, y = proj.forward(lon, lat)
+    moved = np.array([not np.array_equal(keep_off(np.array([a, b])), np.array([a, b]))
+                      for a, b in zip(x, y, strict=True)])
+    assert 40 < moved.sum() < 360  # both kinds are there
+    np.testing.assert_array_equal(keep_off.on_land(x, y), moved)
+
+
 def test_keep_off_between_two_coasts_closer_than_the_margin():
     """Two square islands of side 2 km, 20 m apart: a point 100 m inside one, by the gap,
     would be pushed across the gap onto the other; it goes instead to the nearest point 50 m

@@ -3,7 +3,8 @@
 name: philippines-formation
 description: >-
   Section 5.3: two groups of three (south, 27 cm/s; north, 54 cm/s) keeping equilateral
-  triangles (d_max = 20 km, N = 15, checked along each interval, leaders regrouping the others)
+  triangles (d_max = 20 km, N = 15, checked along each interval, leaders regrouping the others,
+  vehicles ahead slowing to 95 or 90 % of their speed)
   while their leaders go to 8°46'N 120°18'E, on a 3 km grid with the GSHHG coastline in the
   synthetic Philippine ocean model.
 units: SI
@@ -27,6 +28,7 @@ formations:
     d_max: 20 km
     along: 8                           # the bounds and γ checked at 8 times inside each interval
     regroup: true                      # the leader waits (Remark 8) when the others cannot keep up
+    slow: [0.95, 0.9]                  # a vehicle ahead may go at 95 or 90 % of its speed (Remark 3)
   - name: north
     leader: {name: leader, start: "17°7'N 124°54'E", goal: "8°46'N 120°18'E", speed: 54 cm/s}
     followers:
@@ -37,6 +39,7 @@ formations:
     d_max: 20 km
     along: 8
     regroup: true
+    slow: [0.95, 0.9]
 planning:
   preset: default
   max_step: 5 min
