@@ -22,6 +22,7 @@ __all__ = ["GriddedFlow"]
 #: the formation's short solves go back and forth over the same records.
 _CACHE_BYTES = 256 * 2**20
 _NO_SEA = np.zeros((2, 0))
+_UV = np.array([0, 1], dtype=np.int64)
 
 
 def _sorter(name: str, values: np.ndarray):
@@ -447,7 +448,25 @@ class GriddedFlow(Flow):
             if np.ndim(x) == 0 and np.ndim(y) == 0:
                 return u, v
             return np.array([u]), np.array([v])
+        x, y = np.asarray(x), np.asarray(y)
+        if x.ndim == 1 and x.size and y.shape == x.shape and x.dtype == y.dtype == np.float64:
+            return self._at_points(x, y, t)
         return self.sampler(x, y)(t)
+
+    def _at_points(self, x: np.ndarray, y: np.ndarray, t: float):
+        # velocity() at a 1-D array of points (the rays' and the tracks' many calls): a
+        # sampler's first call, without making the sampler
+        (x0, x1), (y0, y1) = self._bounds
+        if not (x0 <= x.min() and x.max() <= x1 and y0 <= y.min() and y.max() <= y1):
+            return self.sampler(x, y)(t)  # (raises the extent error, NaN included)
+        ix, fx = self._xa.locate(x)
+        iy, fy = self._ya.locate(y)
+        n = x.size
+        out = np.zeros((2, 1, n))
+        for k, w in self._bracket(t):
+            _bilinear_kernel(self._record(k), _UV, iy.reshape(1, n), fy.reshape(1, n),
+                             ix.reshape(1, n), fx.reshape(1, n), w, out)
+        return out[0, 0], out[1, 0]
 
     def _at_point(self, x: float, y: float, t: float):
         # velocity() at one point (the backtracking's many calls): the same arithmetic, without

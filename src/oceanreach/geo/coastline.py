@@ -414,6 +414,7 @@ class Coastline:
         from dataclasses import replace
 
         return replace(route, t=t, xy=xy, heading=route.heading_at(t),
+                       speeds=None if route.speeds is None else route.speed_at(t),
                        info={**route.info, "detour_m": added, "detour_stretch": stretch})
 
     @staticmethod

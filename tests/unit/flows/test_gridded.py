@@ -319,6 +319,26 @@ def test_points_on_grid_rows_give_the_values_of_scattered_points(flow_of, compon
 
 
 @pytest.mark.parametrize("flow_of", [lambda: GriddedFlow(make_ds()), land_flow])
+def test_an_array_of_points_gives_a_sampler_s_values(flow_of):
+    # a 1-D array of points takes its own path: the values of a fresh sampler to the last bit
+    # (NaN where all corners are land), and the sampler's errors (a NaN point is outside)
+    flow = flow_of()
+    (x0, x1), (y0, y1) = flow.extent
+    rng = np.random.default_rng(11)
+    px = np.concatenate([[x0, x1], rng.uniform(x0, x1, 500)])
+    py = np.concatenate([[y1, y0], rng.uniform(y0, y1, 500)])
+    lo, hi = flow.time_span() if not flow.steady else (0.0, 1.0)
+    for t in (lo, hi, 0.6 * lo + 0.4 * hi):
+        for a, b in zip(flow.velocity(px, py, t), flow.sampler(px, py)(t), strict=True):
+            assert a.shape == (502,)
+            np.testing.assert_array_equal(a, b)
+    assert np.isnan(flow.velocity(px, py, lo)[0]).any() == (flow_of is land_flow)
+    for bad in ([x0, np.nan], [x0, x1 + 1.0]):
+        with pytest.raises(FlowError, match=r"point \(x=.*\) is outside the flow's extent"):
+            flow.velocity(np.array(bad), np.array([y0, y0]), lo)
+
+
+@pytest.mark.parametrize("flow_of", [lambda: GriddedFlow(make_ds()), land_flow])
 def test_one_point_gives_the_value_of_many(flow_of):
     # one point (a scalar, or an array of one) takes its own path: the same values to the last
     # bit as the same points in one array, NaN where all corners are land, and the same errors

@@ -1,5 +1,7 @@
 """GSHHG coastlines: known places, the Philippine land fraction, lakes, route checks."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 import shapely
@@ -258,6 +260,11 @@ def test_detour_around_an_islet_smaller_than_a_cell():
     over = r * (np.pi - 2 * np.arcsin(100.0 / r))  # the shorter way round: over the top
     assert fixed.info["detour_m"] == pytest.approx(over - 2 * half, rel=2e-3)
     assert np.all(fixed.xy[1:-2, 1] > cy)
+    # a speed schedule goes with the new points: each has the speed of the stretch it is on
+    slowed = coast.detour(replace(route, speeds=np.array([0.5, 0.9, 0.9])), margin=m)
+    np.testing.assert_array_equal(slowed.t, fixed.t)
+    np.testing.assert_array_equal(slowed.speeds, np.where(fixed.t < 1e4, 0.5, 0.9))
+    assert fixed.speeds is None
     # a route that stays in the sea is returned as it is
     sea = _straight_route(region, (0.1, 0.1), (0.2, 0.1))
     assert coast.detour(sea) is sea
