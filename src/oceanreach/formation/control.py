@@ -247,7 +247,7 @@ class _Fronts:
         self.fronts = [f for f in fronts if len(f.points)] or fronts[:1]
         self.points = np.vstack([f.points for f in self.fronts])
         self.owner = np.concatenate([np.full(len(f.points), i) for i, f in enumerate(self.fronts)])
-        self.exact = all(f.exact for f in self.fronts)
+        self.exact = sum(f.exact for f in self.fronts)  # how many are exact (characteristics)
 
     def tracks(self, index, times) -> np.ndarray:
         """Positions (n, S, 2) at ``times`` on the segments ending at the points ``index``."""
@@ -340,9 +340,9 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
         vehicle's speed at which it may also go through an interval. Each follower's fronts at
         those speeds are searched with its full-speed front (and, in a regroup, the leader's),
         so a vehicle that is ahead can hold back; a vehicle on a slowed segment goes at that
-        speed for the whole interval, and its route's ``speeds`` schedule records it. The
-        fraction a full interval's lag is worth is about ``d_max / (F × interval)``: values
-        near 1 matter. Default ``()``: every segment is time-optimal (Eq. 17 as written).
+        speed for the whole interval, and its route's ``speeds`` schedule records it. A fraction
+        a leaves the vehicle (1 − a) F × interval behind at the interval's end, so values near
+        1 matter. Default ``()``: every segment is time-optimal (Eq. 17 as written).
     """
     wall0 = _time.perf_counter()
     settings = resolve_settings(settings)
@@ -648,8 +648,8 @@ def _regroup(run, lead: _Fronts, sub, L, d_min: float, d_max: float, reach: floa
     the leader strays from its plan, against the distance it can go through the water in the
     interval), among those that ``verified(j)`` accepts (``j`` the point's index; the pattern
     checked on the leader's backtracked segment, which its track only approximates). Returns
-    what ``verified`` returned for that point, or None when no point of the leader's front makes the bounds
-    feasible (or none of the best ``VERIFY`` passes the check)."""
+    what ``verified`` returned for that point, or None when no point of the leader's front
+    makes the bounds feasible (or none of the best ``VERIFY`` passes the check)."""
     pts = lead.points
     if len(pts) == 0:
         return None

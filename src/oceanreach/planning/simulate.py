@@ -23,6 +23,7 @@ def simulate(route: Route, flow: Flow, *, rtol: float = 1e-9) -> tuple[np.ndarra
     """
     scale = max(float(np.ptp(route.xy[:, 0])), float(np.ptp(route.xy[:, 1])), 1e-12)
     # a speed schedule changes the right-hand side by jumps: the integrator restarts at each
+    # change of speed
     cuts = [0, route.t.size - 1]
     if route.speeds is not None:
         sp = np.asarray(route.speeds, dtype=float)
