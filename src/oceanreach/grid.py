@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 import numba as nb
 import numpy as np
 
+from oceanreach.coast import Coast
 from oceanreach.errors import InvalidInput
 
 __all__ = ["Grid"]
@@ -32,6 +33,17 @@ def _dry(x, y, x0, y0, dx, dy, nx, ny, land, has_mask, out):  # pragma: no cover
             out[k] = has_mask and land[int(fj), int(fi)]
 
 
+def _geometry_coast(grid: Grid, geometry) -> Coast:
+    # the polygons' coast, built once (the mask comes from it in __post_init__)
+    coast = grid.__dict__.get("_coast")
+    if coast is None:
+        geom = np.array([grid.x[0], grid.y[0], (grid.x[1] - grid.x[0]) / grid.shape[0],
+                         (grid.y[1] - grid.y[0]) / grid.shape[1], grid.shape[0], grid.shape[1]])
+        coast = Coast.from_polygons(geom, geometry)
+        object.__setattr__(grid, "_coast", coast)
+    return coast
+
+
 @dataclass(frozen=True, kw_only=True, eq=False)
 class Grid:
     """A uniform rectangular grid of ``shape = (nx, ny)`` cells over ``x`` × ``y``.
@@ -42,8 +54,11 @@ class Grid:
         Extent of the domain along each axis (lower, upper), in the flow's length unit.
     shape : (int, int)
         Number of cells ``(nx, ny)`` along x and along y.
-    land : array of bool, shape (ny, nx), optional
-        True in cells that are land (stationary obstacles: the front never enters them).
+    land : array of bool (ny, nx), or shapely (multi)polygons, optional
+        Land, where the front never goes: a cell mask (True on land; the coast is then the
+        outline of its land cells), or polygons in the grid's coordinates (the coast itself, at
+        any scale: land thinner than a cell still blocks the front). :attr:`land` is then the
+        mask of the cell centres inside the polygons, and :attr:`coast` the coast's geometry.
     """
 
     x: tuple[float, float]
@@ -66,6 +81,11 @@ class Grid:
         if nx < 4 or ny < 4:
             raise InvalidInput(f"Grid.shape = {self.shape!r}: need at least 4 cells along each axis")
         object.__setattr__(self, "shape", (nx, ny))
+        geometry = None
+        if self.land is not None and hasattr(self.land, "geom_type"):
+            geometry = self.land
+            object.__setattr__(self, "land", _geometry_coast(self, geometry).land)
+        object.__setattr__(self, "_geometry", geometry)
         if self.land is not None:
             land = np.asarray(self.land, dtype=bool)
             if land.shape != (ny, nx):
@@ -75,7 +95,8 @@ class Grid:
             land = land.copy()
             land.setflags(write=False)
             object.__setattr__(self, "land", land)
-        object.__setattr__(self, "_has_land", self.land is not None and bool(self.land.any()))
+        object.__setattr__(self, "_has_land", self.land is not None and (
+            bool(self.land.any()) or (geometry is not None and self.coast.edges.shape[0] > 0)))
 
     # ------------------------------------------------------------------ geometry
     @property
@@ -116,7 +137,7 @@ class Grid:
 
     @property
     def has_land(self) -> bool:
-        """True when some cell is land."""
+        """True when the grid has a coast: some cell is land, or polygons cross its faces."""
         return self._has_land
 
     @property
@@ -126,9 +147,34 @@ class Grid:
             return np.ones((self.ny, self.nx), dtype=bool)
         return ~self.land
 
-    def with_land(self, land: np.ndarray | Callable[[np.ndarray, np.ndarray], np.ndarray]) -> Grid:
-        """A copy of this grid with a land mask, given as an array or as a predicate
-        ``land(x, y) -> bool array`` evaluated at the cell centres."""
+    @property
+    def geometry(self):
+        """The land polygons this grid was given (shapely), or None for a mask."""
+        return self._geometry
+
+    @property
+    def coast(self) -> Coast:
+        """The coast the front sees (:class:`~oceanreach.coast.Coast`): its edges, and which faces
+        between neighbouring cell centres it closes. Built once per grid."""
+        coast = self.__dict__.get("_coast")
+        if coast is None:
+            if self._geometry is not None:
+                coast = _geometry_coast(self, self._geometry)
+            else:
+                land = self.land if self.land is not None else np.zeros((self.ny, self.nx), bool)
+                coast = Coast.from_mask(self._geom, land)
+            object.__setattr__(self, "_coast", coast)
+        return coast
+
+    @property
+    def _geom(self) -> np.ndarray:
+        return np.array([self.x[0], self.y[0], self.dx, self.dy, self.nx, self.ny], dtype=float)
+
+    def with_land(self, land) -> Grid:
+        """A copy of this grid with land: a mask array, shapely polygons (grid coordinates), or a
+        predicate ``land(x, y) -> bool array`` evaluated at the cell centres."""
+        if hasattr(land, "geom_type"):
+            return Grid(x=self.x, y=self.y, shape=self.shape, land=land)
         if callable(land):
             X, Y = np.meshgrid(self.xc, self.yc)
             land = np.asarray(land(X, Y), dtype=bool)

@@ -12,9 +12,16 @@ Each operator kernel performs one Runge–Kutta stage in Shu–Osher form,
     out = a * base + b * (src - h * L(src)),
 
 so that forward Euler (a = 0, b = 1) and the SSP Runge–Kutta methods share one kernel.
-Land and ghost neighbours are replaced inside the stencils by the nearest water value of the
-same stencil (a zero-gradient, i.e. zero normal flux, wall condition), so the front goes
-around islands and is never fed from land.
+
+Each scheme is one stencil function of the values along the two axes, called by two loops: one
+over the band's spans, which reads the neighbours as they are, and one over the band's *wall
+cells* (:mod:`oceanreach.levelset.walls`), whose stencil meets the coast or the domain's edge:
+there the neighbours beyond the first closed face are continued linearly from the cell's own side
+(one-sided differences up to the coast; nothing is read across it). The span loop computes the
+wall cells too, from whatever lies beyond the coast, and the wall loop then overwrites them.
+
+No fast-math flags: with reassociation or contraction the compiled result would depend on how a
+function was inlined and cached, and the same solve would not give the same bits every time.
 """
 
 from __future__ import annotations
@@ -33,8 +40,8 @@ _U1 = np.uint64(1)
 _U2 = np.uint64(2)
 _U3 = np.uint64(3)
 
-# fastmath without "nnan"/"ninf": NaN marks unreached cells and must survive.
-FASTMATH = {"contract", "arcp", "nsz", "afn", "reassoc"}
+#: compiler flags of every kernel: none (see the module's notes)
+FASTMATH = False
 _jit = nb.njit(cache=True, fastmath=FASTMATH, nogil=True)
 # stencil helpers are inlined into the loops that call them (Numba's own inlining): LLVM leaves
 # a call to a helper as large as WENO5's, and a loop with a call does not vectorise
@@ -45,21 +52,9 @@ _pjit = nb.njit(cache=True, fastmath=FASTMATH, nogil=True, parallel=True)
 
 @_ijit
 def _wall(v, inner):
-    # a land/ghost neighbour is replaced by the stencil's inner value (zero-gradient wall)
+    # a land/ghost neighbour is replaced by the stencil's inner value (zero gradient: used only
+    # inside moving obstacles, whose cells keep the obstacle's own rule)
     return inner if v > LAND_THRESHOLD else v
-
-
-@_ijit
-def _cross2(r, rs1, rs2, rn1, rn2, I):
-    # the cross of radius 2 around column I of row r (rs*, rn*: the rows south and north), land
-    # and ghost values replaced by the wall rule: c, w1, w2, e1, e2, s1, s2, n1, n2
-    c = r[I]
-    w1 = _wall(r[I - _U1], c)
-    e1 = _wall(r[I + _U1], c)
-    s1 = _wall(rs1[I], c)
-    n1 = _wall(rn1[I], c)
-    return (c, w1, _wall(r[I - _U2], w1), e1, _wall(r[I + _U2], e1), s1, _wall(rs2[I], s1), n1,
-            _wall(rn2[I], n1))
 
 
 @_ijit
@@ -77,6 +72,85 @@ def _mc(a, b):
     return max(min(2.0 * a, 2.0 * b, c), 0.0) + min(max(2.0 * a, 2.0 * b, c), 0.0)
 
 
+# --------------------------------------------------------------------------- wall stencils
+@_ijit
+def _side(c, a1, a2, a3, n, slope_in, theta, h):
+    """The three values on one side of c with only the first ``n`` usable: the others continue
+    the line through the last two usable values (through c and ``slope_in`` when none is), and
+    are at least their depth beyond the coast, ``(k − n − θ) h`` for the k-th (the coast lies
+    ``θ h`` beyond the last usable centre).
+
+    The front never comes from beyond the coast, so what lies there is at least that far from
+    it. Without the floor a front running along a coast tilts towards it and the tilt grows (the
+    cell next to the coast, taking its slope from the far side, runs ahead ever faster); a floor
+    of the cell's own value instead (a mirror) would hold the front at a right angle to the coast
+    and let a current leaving the coast carry nothing across, so that the front would run along
+    at ``F + V_t``. Where the front is further off the continued line stands: a front that
+    leaves the coast (behind a headland, or in a current pushing onto the coast) keeps its
+    slope."""
+    if n >= 3:
+        return a1, a2, a3
+    if n == 2:
+        return a1, a2, max(a2 + (a2 - a1), (1.0 - theta) * h)
+    if n == 1:
+        d = a1 - c
+        return a1, max(a1 + d, (1.0 - theta) * h), max(a1 + 2.0 * d, (2.0 - theta) * h)
+    return (max(c + slope_in, (1.0 - theta) * h), max(c + 2.0 * slope_in, (2.0 - theta) * h),
+            max(c + 3.0 * slope_in, (3.0 - theta) * h))
+
+
+@_ijit
+def _axis(m3, m2, m1, c, p1, p2, p3, nm, np_, tm, tp, h):
+    """The seven values along an axis through c, with ``nm`` usable on the minus side and
+    ``np_`` on the plus side, the coast ``tm h`` and ``tp h`` beyond the last usable centres; the
+    others continued from the cell's own side (see :func:`_side`), or all equal to c across a
+    channel one cell wide (closed on both sides: no slope across it can be told)."""
+    if nm == 0 and np_ == 0:
+        return c, c, c, c, c, c
+    sm = (c - p1) if np_ > 0 else 0.0  # step of the line continued to the minus side
+    sp = (c - m1) if nm > 0 else 0.0
+    m1, m2, m3 = _side(c, m1, m2, m3, nm, sm, tm, h)
+    p1, p2, p3 = _side(c, p1, p2, p3, np_, sp, tp, h)
+    return m3, m2, m1, p1, p2, p3
+
+
+@_ijit
+def _codes(code):
+    # the usable neighbours (west, east, south, north) packed by walls.reach_codes
+    return code & 3, (code >> 2) & 3, (code >> 4) & 3, (code >> 6) & 3
+
+
+@_ijit
+def _wall_row(src, J, I, code, frac, dx, dy):
+    # the 7 + 7 stencil values of wall cell (J, I) along x and y, the missing ones extrapolated
+    # and floored (``frac``: walls.wall_fractions, the coast's place beyond each closed face)
+    nw, ne, ns, nn = _codes(code)
+    r = src[J]
+    c = r[I]
+    w3, w2, w1, e1, e2, e3 = _axis(r[I - 3], r[I - 2], r[I - 1], c, r[I + 1], r[I + 2], r[I + 3],
+                                   nw, ne, frac[0, J, I - nw], frac[1, J, I + ne], dx)
+    s3, s2, s1, n1, n2, n3 = _axis(src[J - 3, I], src[J - 2, I], src[J - 1, I], c, src[J + 1, I],
+                                   src[J + 2, I], src[J + 3, I], ns, nn, frac[2, J - ns, I],
+                                   frac[3, J + nn, I], dy)
+    return c, w3, w2, w1, e1, e2, e3, s3, s2, s1, n1, n2, n3
+
+
+@_ijit
+def _channel_speed(speed, code, J, I, uf, vf):
+    # the normal speed of a cell between closed faces on both sides of an axis (a channel one
+    # cell wide): a vehicle that keeps its place across the channel against the current's
+    # component V_n across it moves along at √(F² − V_n²) through the water
+    nw, ne, ns, nn = _codes(code)
+    f2 = speed * speed
+    if nw == 0 and ne == 0:
+        un = 0.5 * (uf[J, I] + uf[J, I + 1])
+        f2 -= un * un
+    if ns == 0 and nn == 0:
+        vn = 0.5 * (vf[J, I] + vf[J + 1, I])
+        f2 -= vn * vn
+    return np.sqrt(f2) if f2 > 0.0 else 0.0
+
+
 # --------------------------------------------------------------------------- normal motion
 @_ijit
 def _godunov(dm, dp):
@@ -86,21 +160,9 @@ def _godunov(dm, dp):
     return m * m + p * p
 
 
-@_pjit
-def normal_godunov1(src, base, out, spans, h, speed, idx, idy, a, b):
-    """First-order Godunov stage for ``φ_t + F|∇φ| = 0``."""
-    for k in nb.prange(spans.shape[0]):
-        J = spans[k, 0]
-        r, rs1, rn1 = src[J], src[J - 1], src[J + 1]
-        o, r0 = out[J], base[J]
-        for I in range(np.uint64(spans[k, 1]), np.uint64(spans[k, 2])):
-            c = r[I]
-            w = _wall(r[I - _U1], c)
-            e = _wall(r[I + _U1], c)
-            s = _wall(rs1[I], c)
-            n = _wall(rn1[I], c)
-            g2 = _godunov((c - w) * idx, (e - c) * idx) + _godunov((c - s) * idy, (n - c) * idy)
-            o[I] = a * r0[I] + b * (c - h * speed * np.sqrt(g2))
+@_ijit
+def _grad_godunov1(c, w1, e1, s1, n1, idx, idy):
+    return _godunov((c - w1) * idx, (e1 - c) * idx) + _godunov((c - s1) * idy, (n1 - c) * idy)
 
 
 @_ijit
@@ -114,19 +176,11 @@ def _eno2_pair(m2, m1, c, p1, p2, inv):
     return dm, dp
 
 
-@_pjit
-def normal_eno2(src, base, out, spans, h, speed, idx, idy, a, b):
-    """Second-order ENO stage for ``φ_t + F|∇φ| = 0``."""
-    for k in nb.prange(spans.shape[0]):
-        J = spans[k, 0]
-        r, rs1, rs2, rn1, rn2 = src[J], src[J - 1], src[J - 2], src[J + 1], src[J + 2]
-        o, r0 = out[J], base[J]
-        for I in range(np.uint64(spans[k, 1]), np.uint64(spans[k, 2])):
-            c, w1, w2, e1, e2, s1, s2, n1, n2 = _cross2(r, rs1, rs2, rn1, rn2, I)
-            dxm, dxp = _eno2_pair(w2, w1, c, e1, e2, idx)
-            dym, dyp = _eno2_pair(s2, s1, c, n1, n2, idy)
-            g2 = _godunov(dxm, dxp) + _godunov(dym, dyp)
-            o[I] = a * r0[I] + b * (c - h * speed * np.sqrt(g2))
+@_ijit
+def _grad_eno2(c, w2, w1, e1, e2, s2, s1, n1, n2, idx, idy):
+    dxm, dxp = _eno2_pair(w2, w1, c, e1, e2, idx)
+    dym, dyp = _eno2_pair(s2, s1, c, n1, n2, idy)
+    return _godunov(dxm, dxp) + _godunov(dym, dyp)
 
 
 @_ijit
@@ -168,9 +222,43 @@ def _weno5_pair(m3, m2, m1, c, p1, p2, p3, inv):
     return _weno5(d1, d2, d3, d4, d5), _weno5(d6, d5, d4, d3, d2)
 
 
+@_ijit
+def _grad_weno5(c, w3, w2, w1, e1, e2, e3, s3, s2, s1, n1, n2, n3, idx, idy):
+    dxm, dxp = _weno5_pair(w3, w2, w1, c, e1, e2, e3, idx)
+    dym, dyp = _weno5_pair(s3, s2, s1, c, n1, n2, n3, idy)
+    return _godunov(dxm, dxp) + _godunov(dym, dyp)
+
+
+@_pjit
+def normal_godunov1(src, base, out, spans, h, speed, idx, idy, a, b):
+    """First-order Godunov stage for ``φ_t + F|∇φ| = 0`` on the band's spans."""
+    for k in nb.prange(spans.shape[0]):
+        J = spans[k, 0]
+        r, rs1, rn1 = src[J], src[J - 1], src[J + 1]
+        o, r0 = out[J], base[J]
+        for I in range(np.uint64(spans[k, 1]), np.uint64(spans[k, 2])):
+            c = r[I]
+            g2 = _grad_godunov1(c, r[I - _U1], r[I + _U1], rs1[I], rn1[I], idx, idy)
+            o[I] = a * r0[I] + b * (c - h * speed * np.sqrt(g2))
+
+
+@_pjit
+def normal_eno2(src, base, out, spans, h, speed, idx, idy, a, b):
+    """Second-order ENO stage for ``φ_t + F|∇φ| = 0`` on the band's spans."""
+    for k in nb.prange(spans.shape[0]):
+        J = spans[k, 0]
+        r, rs1, rs2, rn1, rn2 = src[J], src[J - 1], src[J - 2], src[J + 1], src[J + 2]
+        o, r0 = out[J], base[J]
+        for I in range(np.uint64(spans[k, 1]), np.uint64(spans[k, 2])):
+            c = r[I]
+            g2 = _grad_eno2(c, r[I - _U2], r[I - _U1], r[I + _U1], r[I + _U2], rs2[I], rs1[I],
+                            rn1[I], rn2[I], idx, idy)
+            o[I] = a * r0[I] + b * (c - h * speed * np.sqrt(g2))
+
+
 @_pjit
 def normal_weno5(src, base, out, spans, h, speed, idx, idy, a, b):
-    """Fifth-order WENO stage for ``φ_t + F|∇φ| = 0``."""
+    """Fifth-order WENO stage for ``φ_t + F|∇φ| = 0`` on the band's spans."""
     for k in nb.prange(spans.shape[0]):
         J = spans[k, 0]
         r, rs1, rs2, rs3 = src[J], src[J - 1], src[J - 2], src[J - 3]
@@ -178,22 +266,30 @@ def normal_weno5(src, base, out, spans, h, speed, idx, idy, a, b):
         o, r0 = out[J], base[J]
         for I in range(np.uint64(spans[k, 1]), np.uint64(spans[k, 2])):
             c = r[I]
-            w1 = _wall(r[I - _U1], c)
-            w2 = _wall(r[I - _U2], w1)
-            w3 = _wall(r[I - _U3], w2)
-            e1 = _wall(r[I + _U1], c)
-            e2 = _wall(r[I + _U2], e1)
-            e3 = _wall(r[I + _U3], e2)
-            s1 = _wall(rs1[I], c)
-            s2 = _wall(rs2[I], s1)
-            s3 = _wall(rs3[I], s2)
-            n1 = _wall(rn1[I], c)
-            n2 = _wall(rn2[I], n1)
-            n3 = _wall(rn3[I], n2)
-            dxm, dxp = _weno5_pair(w3, w2, w1, c, e1, e2, e3, idx)
-            dym, dyp = _weno5_pair(s3, s2, s1, c, n1, n2, n3, idy)
-            g2 = _godunov(dxm, dxp) + _godunov(dym, dyp)
+            g2 = _grad_weno5(c, r[I - _U3], r[I - _U2], r[I - _U1], r[I + _U1], r[I + _U2],
+                             r[I + _U3], rs3[I], rs2[I], rs1[I], rn1[I], rn2[I], rn3[I], idx, idy)
             o[I] = a * r0[I] + b * (c - h * speed * np.sqrt(g2))
+
+
+@_jit
+def normal_wall(kind, src, base, out, cells, codes, frac, h, speed, idx, idy, a, b, uf, vf):
+    """The normal-motion stage of scheme ``kind`` (1, 2, 5) on the band's wall cells, their
+    neighbours beyond the coast extrapolated (see the module's notes)."""
+    dx = 1.0 / idx
+    dy = 1.0 / idy
+    for m in range(cells.shape[0]):
+        J = cells[m, 0]
+        I = cells[m, 1]
+        code = codes[m]
+        c, w3, w2, w1, e1, e2, e3, s3, s2, s1, n1, n2, n3 = _wall_row(src, J, I, code, frac, dx, dy)
+        if kind == 1:
+            g2 = _grad_godunov1(c, w1, e1, s1, n1, idx, idy)
+        elif kind == 2:
+            g2 = _grad_eno2(c, w2, w1, e1, e2, s2, s1, n1, n2, idx, idy)
+        else:
+            g2 = _grad_weno5(c, w3, w2, w1, e1, e2, e3, s3, s2, s1, n1, n2, n3, idx, idy)
+        f = _channel_speed(speed, code, J, I, uf, vf)
+        out[J, I] = a * base[J, I] + b * (c - h * f * np.sqrt(g2))
 
 
 # --------------------------------------------------------------------------- advection
@@ -205,12 +301,19 @@ def _face(vel, m2, m1, p1, p2):
     return up if vel >= 0.0 else down
 
 
+@_ijit
+def _rate_mc(c, w2, w1, e1, e2, s2, s1, n1, n2, ue, uw, vn, vs, idx, idy):
+    # (u_e (φ_e − φ) − u_w (φ_w − φ)) / dx + (v_n (φ_n − φ) − v_s (φ_s − φ)) / dy, MC faces
+    rate = (ue * (_face(ue, w1, c, e1, e2) - c) - uw * (_face(uw, w2, w1, c, e1) - c)) * idx
+    rate += (vn * (_face(vn, s1, c, n1, n2) - c) - vs * (_face(vs, s2, s1, c, n1) - c)) * idy
+    return rate
+
+
 @_pjit
 def advect_mc(src, base, out, spans, h, uf, vf, idx, idy, a, b):
     """TVD (MC limiter) stage for ``φ_t + V·∇φ = 0`` with face-centred velocities.
 
-    ``uf[J, I]`` is u on the west face of padded cell (J, I), ``vf[J, I]`` v on its south face;
-    they vanish on faces that touch land or the domain boundary (zero normal flux).
+    ``uf[J, I]`` is u on the west face of padded cell (J, I), ``vf[J, I]`` v on its south face.
     The rate is ``(u_e (φ_e − φ) − u_w (φ_w − φ)) / dx + (v_n (φ_n − φ) − v_s (φ_s − φ)) / dy``,
     the upwind finite-volume form of ``V·∇φ`` that is exact for linear φ and any V.
     """
@@ -220,14 +323,28 @@ def advect_mc(src, base, out, spans, h, uf, vf, idx, idy, a, b):
         o, r0 = out[J], base[J]
         ur, vr, vrn = uf[J], vf[J], vf[J + 1]
         for I in range(np.uint64(spans[k, 1]), np.uint64(spans[k, 2])):
-            c, w1, w2, e1, e2, s1, s2, n1, n2 = _cross2(r, rs1, rs2, rn1, rn2, I)
-            ue = ur[I + _U1]
-            uw = ur[I]
-            vn = vrn[I]
-            vs = vr[I]
-            rate = (ue * (_face(ue, w1, c, e1, e2) - c) - uw * (_face(uw, w2, w1, c, e1) - c)) * idx
-            rate += (vn * (_face(vn, s1, c, n1, n2) - c) - vs * (_face(vs, s2, s1, c, n1) - c)) * idy
+            c = r[I]
+            rate = _rate_mc(c, r[I - _U2], r[I - _U1], r[I + _U1], r[I + _U2], rs2[I], rs1[I],
+                            rn1[I], rn2[I], ur[I + _U1], ur[I], vrn[I], vr[I], idx, idy)
             o[I] = a * r0[I] + b * (c - h * rate)
+
+
+@_jit
+def advect_wall(src, base, out, cells, codes, frac, h, uf, vf, idx, idy, a, b):
+    """The advection stage of :func:`advect_mc` on the band's wall cells, with the current on
+    all four faces (a closed face too: the current there is the one a vehicle at the coast
+    meets) and the neighbours beyond the coast extrapolated and floored: a current that leaves
+    the coast carries in what lies beyond it, never nearer to the front than the coast is."""
+    dx = 1.0 / idx
+    dy = 1.0 / idy
+    for m in range(cells.shape[0]):
+        J = cells[m, 0]
+        I = cells[m, 1]
+        c, w3, w2, w1, e1, e2, e3, s3, s2, s1, n1, n2, n3 = _wall_row(src, J, I, codes[m], frac, dx,
+                                                                      dy)
+        rate = _rate_mc(c, w2, w1, e1, e2, s2, s1, n1, n2, uf[J, I + 1], uf[J, I], vf[J + 1, I],
+                        vf[J, I], idx, idy)
+        out[J, I] = a * base[J, I] + b * (c - h * rate)
 
 
 @_jit
@@ -309,8 +426,10 @@ def min_abs_at(phi, cells):
 
 
 @_jit
-def bilinear_padded(phi, x, y, x0, y0, dx, dy, nx, ny):
-    """Bilinear value of a padded cell-centred field at a point (clamped to the centres)."""
+def bilinear_padded(phi, x, y, x0, y0, dx, dy, nx, ny, usable):
+    """Bilinear value of a padded cell-centred field at a point (clamped to the centres), from
+    the corners ``usable[q]`` says lie on the point's side of the coast (q = 00, 10, 01, 11) and
+    are not land."""
     fx = (x - x0) / dx - 0.5
     fy = (y - y0) / dy - 0.5
     fx = min(max(fx, 0.0), nx - 1.0)
@@ -324,11 +443,11 @@ def bilinear_padded(phi, x, y, x0, y0, dx, dy, nx, ny):
     v10 = phi[j + g, i + 1 + g]
     v01 = phi[j + 1 + g, i + g]
     v11 = phi[j + 1 + g, i + 1 + g]
-    # a land corner carries no information: weight the water corners only
-    w00 = (1 - tx) * (1 - ty) * (v00 < LAND_THRESHOLD)
-    w10 = tx * (1 - ty) * (v10 < LAND_THRESHOLD)
-    w01 = (1 - tx) * ty * (v01 < LAND_THRESHOLD)
-    w11 = tx * ty * (v11 < LAND_THRESHOLD)
+    # a corner across the coast carries no information: weight the usable water corners only
+    w00 = (1 - tx) * (1 - ty) * (usable[0] and v00 < LAND_THRESHOLD)
+    w10 = tx * (1 - ty) * (usable[1] and v10 < LAND_THRESHOLD)
+    w01 = (1 - tx) * ty * (usable[2] and v01 < LAND_THRESHOLD)
+    w11 = tx * ty * (usable[3] and v11 < LAND_THRESHOLD)
     wsum = w00 + w10 + w01 + w11
     if wsum <= 0.0:
         return LAND_VALUE

@@ -51,31 +51,37 @@ SNAP = 16
 
 
 @nb.njit(cache=True, nogil=True)
-def _store(values, open_, dst):  # pragma: no cover - compiled
-    # dst = values on open faces, 0 elsewhere; returns (max |value|, j, i of a non-finite
-    # open value or -1)
+def _store(values, sampled, strict, dst):  # pragma: no cover - compiled
+    # dst = values on the sampled faces, 0 elsewhere and where a face that is not open has no
+    # value (the current on land); returns (max |value|, j, i of a non-finite value on an open
+    # face, or -1)
     big = 0.0
     for j in range(values.shape[0]):
         for i in range(values.shape[1]):
-            if not open_[j, i]:
+            a = values[j, i]
+            if not sampled[j, i]:
                 dst[j, i] = 0.0
                 continue
-            a = values[j, i]
             if not np.isfinite(a):
-                return big, j, i
+                if strict[j, i]:
+                    return big, j, i
+                a = 0.0
             dst[j, i] = a
             big = max(big, abs(a))
     return big, -1, -1
 
 
 @nb.njit(cache=True, nogil=True)
-def _scatter(values, J, I, dst):  # pragma: no cover - compiled
-    # dst[J[k], I[k]] = values[k]; returns (max |value|, k of a non-finite value or -1)
+def _scatter(values, J, I, strict, dst):  # pragma: no cover - compiled
+    # dst[J[k], I[k]] = values[k] (0 for a missing value on a face that is not open); returns
+    # (max |value|, k of a non-finite value on an open face or -1)
     big = 0.0
     for k in range(values.size):
         a = values[k]
         if not np.isfinite(a):
-            return big, k
+            if strict[k]:
+                return big, k
+            a = 0.0
         dst[J[k], I[k]] = a
         big = max(big, abs(a))
     return big, -1
@@ -112,7 +118,10 @@ def clear_shared() -> None:
 
 
 def _grid_key(grid: Grid) -> tuple:
-    land = b"" if grid.land is None else hashlib.sha1(np.ascontiguousarray(grid.land)).digest()
+    # the faces sampled and those that must have a value follow from the land and the coast
+    land = b"" if grid.land is None else hashlib.sha1(b"".join(
+        np.ascontiguousarray(a).tobytes() for a in (grid.land, grid.coast.open_x,
+                                                     grid.coast.open_y))).digest()
     return (tuple(map(float, grid.x)), tuple(map(float, grid.y)), grid.nx, grid.ny, land)
 
 
@@ -146,8 +155,7 @@ class _Points:
     """The open faces of the cells within a margin of a band: their padded indices, and the
     flow's samplers at them."""
 
-    def __init__(self, flow, grid: Grid, spans: np.ndarray, uopen: np.ndarray,
-                 vopen: np.ndarray) -> None:
+    def __init__(self, flow, grid: Grid, spans: np.ndarray, faces: tuple) -> None:
         g = GHOST
         ny, nx = grid.ny, grid.nx
         mask = np.zeros((ny + 2 * g, nx + 2 * g), dtype=bool)
@@ -163,11 +171,14 @@ class _Points:
         vf = np.zeros((ny + 1, nx), dtype=bool)
         vf[:-1] |= cells
         vf[1:] |= cells
-        ju, iu = np.nonzero(uf & uopen)
-        jv, iv = np.nonzero(vf & vopen)
+        usample, vsample, uopen, vopen = faces
+        ju, iu = np.nonzero(uf & usample)
+        jv, iv = np.nonzero(vf & vsample)
         self.grid = grid
         self.u_index = ((ju + g).astype(np.int32), (iu + g).astype(np.int32))
         self.v_index = ((jv + g).astype(np.int32), (iv + g).astype(np.int32))
+        self.u_strict = uopen[ju, iu]
+        self.v_strict = vopen[jv, iv]
         self.size = ju.size + jv.size
         # the flow's samplers at the faces, while this is the region fresh samples cover
         self.at_u = flow.sampler(grid.xf[iu], grid.yc[ju], ("u",))
@@ -176,7 +187,8 @@ class _Points:
     @property
     def nbytes(self) -> int:
         """What a sample kept with this region holds besides its values."""
-        return self.mask.nbytes + sum(a.nbytes for a in (*self.u_index, *self.v_index))
+        return self.mask.nbytes + sum(a.nbytes for a in (*self.u_index, *self.v_index,
+                                                         self.u_strict, self.v_strict))
 
     def retire(self) -> None:
         # fresh samples cover another region now: the samplers (the flow's interpolation
@@ -188,7 +200,8 @@ class _Points:
 
     def write(self, name: str, values: np.ndarray, dst: np.ndarray, t: float) -> float:
         J, I = self.u_index if name == "u" else self.v_index
-        big, k = _scatter(values, J, I, dst)
+        strict = self.u_strict if name == "u" else self.v_strict
+        big, k = _scatter(values, J, I, strict, dst)
         if k >= 0:
             g, grid = GHOST, self.grid
             xs, ys = (grid.xf, grid.yc) if name == "u" else (grid.xc, grid.yf)
@@ -239,7 +252,7 @@ class FlowSampler:
     """Face velocities of ``flow`` on ``grid`` at any time, from cached knot snapshots.
 
     The padded arrays follow the kernels' layout: ``u[J, I]`` on the west face of padded cell
-    ``(J, I)``, ``v[J, I]`` on its south face, zero on faces touching land or the boundary.
+    ``(J, I)``, ``v[J, I]`` on its south face, zero on faces of land cells only.
     A slot holds the faces of the cells in its region (see the module's notes); the faces outside
     it are never read while the band lies inside the region.
     """
@@ -252,12 +265,17 @@ class FlowSampler:
         g = GHOST
         ny, nx = grid.ny, grid.nx
         water = grid.water
-        # a face carries flow only between two water cells inside the domain
-        uopen = np.zeros((ny, nx + 1), dtype=bool)
-        uopen[:, 1:-1] = water[:, 1:] & water[:, :-1]
-        vopen = np.zeros((ny + 1, nx), dtype=bool)
-        vopen[1:-1, :] = water[1:, :] & water[:-1, :]
-        self._uopen, self._vopen = uopen, vopen
+        # the faces of water cells are sampled (a closed one too: the wall kernels use the
+        # current a vehicle meets at the coast); a missing value is an error only on an open face
+        # (between two water cells, not crossed by the coast), and the current on land otherwise
+        usample = np.zeros((ny, nx + 1), dtype=bool)
+        usample[:, 1:] |= water
+        usample[:, :-1] |= water
+        vsample = np.zeros((ny + 1, nx), dtype=bool)
+        vsample[1:, :] |= water
+        vsample[:-1, :] |= water
+        coast = grid.coast
+        self._faces = (usample, vsample, coast.open_x, coast.open_y)
         # u on the x-faces, v on the y-faces: the same points at every sample
         self._samplers: dict[tuple, tuple] = {}  # box -> the flow's samplers of its faces
         NY, NX = ny + 2 * g, nx + 2 * g
@@ -321,10 +339,9 @@ class FlowSampler:
             if pts is None or not pts.holds(self._spans):
                 if pts is not None:
                     pts.retire()
-                pts = self._points = _Points(self.flow, self.grid, self._spans, self._uopen,
-                                             self._vopen)
+                pts = self._points = _Points(self.flow, self.grid, self._spans, self._faces)
             # half the faces or more: the whole grid, which is never outgrown
-            if pts.size >= 0.5 * (self._uopen.size + self._vopen.size):
+            if pts.size >= 0.5 * (self._faces[0].size + self._faces[1].size):
                 return self._full
             return pts
         j0, j1, i0, i1 = self.need
@@ -395,9 +412,11 @@ class FlowSampler:
         du = self.stack_u[slot][g + j0:g + j1, g + i0:g + i1 + 1]
         dv = self.stack_v[slot][g + j0:g + j1 + 1, g + i0:g + i1]
         speeds = []
-        for name, arr, open_, dst in (("u", uu, self._uopen[j0:j1, i0:i1 + 1], du),
-                                      ("v", vv, self._vopen[j0:j1 + 1, i0:i1], dv)):
-            big, j, i = _store(arr, open_, dst)
+        us, vs, uo, vo = self._faces
+        for name, arr, sampled, strict, dst in (
+                ("u", uu, us[j0:j1, i0:i1 + 1], uo[j0:j1, i0:i1 + 1], du),
+                ("v", vv, vs[j0:j1 + 1, i0:i1], vo[j0:j1 + 1, i0:i1], dv)):
+            big, j, i = _store(arr, sampled, strict, dst)
             if j >= 0:
                 xs = grid.xf[i0:] if name == "u" else grid.xc[i0:]
                 ys = grid.yc[j0:] if name == "u" else grid.yf[j0:]

@@ -38,7 +38,8 @@ class Settings:
     cfl : float
         Time step ``Δt = cfl · min(Δx, Δy) / (F + max|V|)``.
     band_width : float
-        Half-width of the narrow band, in cells.
+        Half-width of the narrow band, in cells; at least :attr:`rebuild_distance` + 3, so that
+        the band is not rebuilt at every step.
     start_radius, start_fraction : float
         Size of the exact small-time start front (computed by characteristics): at least
         ``start_radius`` cells and ``start_fraction`` of the domain's smaller side, so that it
@@ -55,6 +56,9 @@ class Settings:
         backtrack routes on its zero level instead of on the arrival-time field. None: only
         among moving obstacles, where the reachable set is not monotone in time and the
         arrival-time field no longer tells where the front was.
+    corner_radius : float
+        Cells around each convex corner of the coast that the front reaching the corner starts
+        exactly (see :mod:`oceanreach.levelset.vertices`); 0 starts none.
     max_step : float or None
         Longest time step (time units of the flow), below the CFL step when smaller; None: the
         CFL step alone.
@@ -70,6 +74,7 @@ class Settings:
     flow_tolerance: float = 1e-5
     obstacle_margin: float = 1.0
     keep_levels: bool | None = None
+    corner_radius: float = 3.0
     max_step: float | None = None
 
     def __post_init__(self) -> None:
@@ -78,11 +83,12 @@ class Settings:
         object.__setattr__(self, "integrator", resolve("integrator", self.integrator))
         if not 0.0 < float(self.cfl) <= 1.0:
             raise InvalidInput(f"Settings.cfl = {self.cfl!r}: must be in (0, 1]")
-        need = self.normal.stencil + 3
+        need = self.rebuild_distance + 3.0
         if not float(self.band_width) >= need:
             raise InvalidInput(
-                f"Settings.band_width = {self.band_width!r}: must be at least {need} cells for "
-                f"the {self.normal.name} scheme"
+                f"Settings.band_width = {self.band_width!r}: must be at least {need:g} cells for "
+                f"the {self.normal.name} scheme with {self.advection.name} advection and "
+                f"{self.integrator.name}"
             )
         if not float(self.start_radius) >= 1.0:
             raise InvalidInput(f"Settings.start_radius = {self.start_radius!r}: must be >= 1 cell")
@@ -94,10 +100,28 @@ class Settings:
         if self.max_step is not None and not (math.isfinite(float(self.max_step))
                                               and float(self.max_step) > 0):
             raise InvalidInput(f"Settings.max_step = {self.max_step!r}: must be None or a time > 0")
+        if not 0.0 <= float(self.corner_radius) <= 12.0:
+            raise InvalidInput(f"Settings.corner_radius = {self.corner_radius!r}: must be in "
+                               "[0, 12] cells")
         if self.keep_levels not in (None, True, False):
             raise InvalidInput(f"Settings.keep_levels = {self.keep_levels!r}: must be None, True or False")
         if not 0.0 < float(self.flow_tolerance) < 1.0:
             raise InvalidInput(f"Settings.flow_tolerance = {self.flow_tolerance!r}: must be in (0, 1)")
+
+    @property
+    def rebuild_distance(self) -> float:
+        """How near the front (in cells) the band's edge may come before the band is rebuilt:
+        the cells one step reads ahead of the front, and a cell and a half.
+
+        Against the current the advection's upwind side is ahead of the front, and each
+        Runge–Kutta stage reads the stencil anew on the previous stage, so a step of advection
+        reads ``stages × stencil`` cells ahead, the normal motion ``stages × (stencil − 1)``
+        (its upwind side is behind; only the ENO/WENO choice of stencil looks ahead). A band
+        rebuilt later lets its clamped edge, where φ is no longer a distance, into the front's
+        own update: against a current of 0.4 F that gained 2–9 cells of travel per 400 cells,
+        more on finer grids."""
+        stages = len(self.integrator.stages)
+        return stages * (self.advection.stencil + self.normal.stencil - 1) + 1.5
 
     @classmethod
     def preset(cls, name: str) -> Settings:
@@ -114,5 +138,5 @@ class Settings:
 PRESETS = {
     "fast": Settings(normal=GODUNOV1, integrator=EULER),
     "default": Settings(),
-    "accurate": Settings(normal=WENO5, integrator=RK3, cfl=0.4),
+    "accurate": Settings(normal=WENO5, integrator=RK3, cfl=0.4, band_width=20.0),
 }

@@ -24,6 +24,8 @@ from oceanreach.levelset.sampling import FlowSampler
 from oceanreach.levelset.settings import PRESETS, Settings
 from oceanreach.levelset.start import initial_phi, signed_distance, start_front
 from oceanreach.levelset.step import NORMAL_KIND, advance, first_half_step
+from oceanreach.levelset.vertices import band_corners, corner_step, corners_of
+from oceanreach.levelset.walls import blocked_sums, padded_fractions, reach_codes, wall_cells
 
 __all__ = ["check_flow_and_grid", "reach", "resolve_settings"]
 
@@ -169,25 +171,43 @@ def reach(
                        obstacles=obstacles, clearance=margin + max(dx, dy))
     water = np.zeros((ny + 2 * g, nx + 2 * g), dtype=bool)
     water[g:-g, g:-g] = grid.water
+    coast = grid.coast
+    codes = reach_codes(coast)
+    blocked = blocked_sums(coast)
+    frac = padded_fractions(coast)
     phi0 = initial_phi(disc, grid, width)
     buffers = np.full((4, ny + 2 * g, nx + 2 * g), K.LAND_VALUE)
-    buffers[:, g:-g, g:-g] = np.where(grid.water, phi0, K.LAND_VALUE)
+    buffers[0, g:-g, g:-g] = np.where(grid.water, phi0, K.LAND_VALUE)
+    sj, si = grid.cell_of(*start)
+    _band.hide_unseen(buffers[0], codes, blocked, sj + g, si + g, width, dx, dy)
+    buffers[1:] = buffers[0]
+    phi0 = buffers[0, g:-g, g:-g]
     inband = water & (np.abs(buffers[0]) < width)
     spans = _band.spans_from_mask(inband)
-    edges = _band.edge_cells(spans, inband, water)
+    edges = _band.edge_cells(spans, inband, codes)
     dist = np.full(water.shape, np.inf)
+    hidden = np.zeros(water.shape, dtype=bool)
 
     arrival = np.full((ny, nx), np.nan)
     inside = (phi0 <= 0.0) & grid.water
     X, Y = np.meshgrid(grid.xc, grid.yc)
     arrival[inside] = disc.arrival(X[inside], Y[inside])
 
+    radius = max(settings.normal.stencil, settings.advection.stencil)
+    corners = corners_of(grid, settings.corner_radius * max(dx, dy))
+    c_reached = np.full(corners.count, np.nan)
+    c_prev = np.full(corners.count, np.nan)
+    c_done = np.zeros(corners.count, dtype=bool)
+    NX = nx + 2 * g
+    goal_weights = np.array([_usable_corners(grid, gpt) for gpt in goals], dtype=np.bool_).reshape(-1, 4)
     goal_time = [np.nan] * len(goals)
     goal_phi = []
     for k, (gx, gy) in enumerate(goals):
-        if signed_distance(disc.polygon, np.array([[gx, gy]]))[0] <= 0.0:
+        if signed_distance(disc.polygon, np.array([[gx, gy]]))[0] <= 0.0 and \
+                bool(coast.clear(np.array(start), np.array([gx, gy]))[0]):
             goal_time[k] = float(disc.arrival(np.array([gx]), np.array([gy]))[0])
-        goal_phi.append(K.bilinear_padded(buffers[0], gx, gy, grid.x[0], grid.y[0], dx, dy, nx, ny))
+        goal_phi.append(K.bilinear_padded(buffers[0], gx, gy, grid.x[0], grid.y[0], dx, dy, nx, ny,
+                                          goal_weights[k]))
     goal_blocks = [_goal_block(grid, gpt) for gpt in goals]
 
     sampler = FlowSampler(flow, grid, tolerance=settings.flow_tolerance)
@@ -201,7 +221,7 @@ def reach(
     goal_xy = np.array(goals, dtype=float).reshape(-1, 2)
     goal_phi = np.array(goal_phi, dtype=float)
     goal_time = np.array(goal_time, dtype=float)
-    trigger = (max(settings.normal.stencil, settings.advection.stencil) + 1.5) * max(dx, dy)
+    trigger = settings.rebuild_distance * max(dx, dy)
     packed = ObstacleCells(obstacles, grid, margin)
     swept_mask = np.zeros(water.shape, dtype=bool)
 
@@ -236,9 +256,11 @@ def reach(
 
     try:
         band_cells = band_size(spans)
+        wall, wall_codes = wall_cells(spans, codes, radius)
+        active = band_corners(spans, NX, corners.cell_ptr, corners.cell_corner, c_done)
         frozen, frozen_info = packed.at(t, inband)
         cur = first_half_step(buffers, 0, spans, dt, F, dx, dy, kind, stage_a, stage_b, frozen,
-                              frozen_info)
+                              frozen_info, wall, wall_codes, frac, uf, vf)
         steps = 0
         rebuilds = 0
         cell_steps = 0
@@ -265,7 +287,12 @@ def reach(
             cur, edge_min = advance(buffers, cur, level, spans, edges, uf, vf, sampler.stack_u,
                                     sampler.stack_v, slots, weights, arrival, goal_xy, goal_phi,
                                     goal_time, geom, t, dt, dt_next, F, kind, stage_a, stage_b,
-                                    carried, carried_vel, frozen, frozen_info)
+                                    carried, carried_vel, frozen, frozen_info, wall, wall_codes,
+                                    frac, goal_weights)
+            if active.shape[0]:
+                corner_step(active, corners.xy, corners.fit_ptr, corners.fit_cell, corners.src_ptr,
+                            corners.src_cell, corners.src_d, c_reached, c_prev, c_done, level,
+                            buffers[cur], arrival, uf, vf, codes, geom, t, dt, dt_next, F)
             cell_steps += band_cells
             t += dt
             dt = dt_next
@@ -286,9 +313,12 @@ def reach(
                     swept_mask[:] = False
                 else:
                     old = spans
-                spans, inband = _band.reinitialise(buffers, cur, water, old, dist, dx, dy, width)
-                edges = _band.edge_cells(spans, inband, water)
+                spans, inband = _band.reinitialise(buffers, cur, water, old, dist, dx, dy, width,
+                                                   codes, blocked, hidden)
+                edges = _band.edge_cells(spans, inband, codes)
                 band_cells = band_size(spans)
+                wall, wall_codes = wall_cells(spans, codes, radius)
+                active = band_corners(spans, NX, corners.cell_ptr, corners.cell_corner, c_done)
                 sampler.cover(spans)
                 rebuilds += 1
 
@@ -300,11 +330,13 @@ def reach(
         grid=grid, flow=flow, start=start, speed=F, t0=t0, t_end=t, arrival=arrival,
         goals=list(goals), goal_times=[float(v) for v in goal_time], disc=disc,
         settings=settings, obstacles=tuple(obstacles), history=history,
+        corners=corners, corner_times=c_reached,
         stats={
             "steps": steps, "rebuilds": rebuilds, "active_cell_steps": cell_steps,
             "flow_samples": sampler.samples, "flow_resamples": sampler.resampled,
             "flow_samples_shared": sampler.shared, "wall_s": wall,
             "stop": stop_reason,
+            "corners": corners.count, "corners_reached": int(np.isfinite(c_reached).sum()),
             "dt_last": float(dt),
         },
     )
@@ -344,6 +376,17 @@ def _check_obstacles(obstacles, start, goals, t0: float, t_max: float) -> list:
                         f"goals[{j}] = ({gpt[0]:g}, {gpt[1]:g}) lies inside the fixed obstacle "
                         f"{name!r}: it can never be reached; move the goal out of it")
     return obstacles
+
+
+def _usable_corners(grid: Grid, point) -> list[bool]:
+    """Which of the four cell centres around a point (the bilinear block, corners 00, 10, 01,
+    11) the straight segment from the point reaches without crossing the coast."""
+    fx = min(max((point[0] - grid.x[0]) / grid.dx - 0.5, 0.0), grid.nx - 1.0)
+    fy = min(max((point[1] - grid.y[0]) / grid.dy - 0.5, 0.0), grid.ny - 1.0)
+    i = min(int(fx), grid.nx - 2)
+    j = min(int(fy), grid.ny - 2)
+    corners = np.array([[grid.xc[i + a], grid.yc[j + b]] for b in (0, 1) for a in (0, 1)])
+    return list(grid.coast.clear(np.tile(np.asarray(point, dtype=float), (4, 1)), corners))
 
 
 def _goal_block(grid: Grid, goal) -> tuple[slice, slice]:

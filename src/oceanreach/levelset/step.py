@@ -44,7 +44,8 @@ def _free(a, b, c):
 
 @_jit
 def _normal_substep(kind, buffers, inp, keep, spans, h, speed, idx, idy, stage_a, stage_b, frozen,
-                    frozen_info):
+                    frozen_info, wall, wall_codes, frac, uf, vf):
+    # ``wall``: the band's cells whose stencil meets the coast (kernels.normal_wall);
     # ``frozen``: cells inside obstacles, where the normal speed is zero (Eq. 10)
     src = inp
     for s in range(stage_a.shape[0]):
@@ -58,6 +59,9 @@ def _normal_substep(kind, buffers, inp, keep, spans, h, speed, idx, idy, stage_a
         else:
             K.normal_weno5(buffers[src], buffers[inp], buffers[dst], spans, h, speed, idx, idy,
                            stage_a[s], stage_b[s])
+        if wall.shape[0] > 0:
+            K.normal_wall(kind, buffers[src], buffers[inp], buffers[dst], wall, wall_codes, frac, h,
+                          speed, idx, idy, stage_a[s], stage_b[s], uf, vf)
         if frozen.shape[0] > 0:
             O.freeze_cells(buffers[src], buffers[inp], buffers[dst], frozen, frozen_info, stage_a[s],
                            stage_b[s])
@@ -67,13 +71,16 @@ def _normal_substep(kind, buffers, inp, keep, spans, h, speed, idx, idy, stage_a
 
 @_jit
 def _advection_substep(buffers, inp, keep, spans, h, uf, vf, idx, idy, stage_a, stage_b, carried,
-                       carried_vel):
+                       carried_vel, wall, wall_codes, frac):
     # ``carried``: cells inside obstacles, advected with the obstacle's velocity (Eq. 11)
     src = inp
     for s in range(stage_a.shape[0]):
         dst = _free(keep, inp, src)
         K.advect_mc(buffers[src], buffers[inp], buffers[dst], spans, h, uf, vf, idx, idy,
                     stage_a[s], stage_b[s])
+        if wall.shape[0] > 0:
+            K.advect_wall(buffers[src], buffers[inp], buffers[dst], wall, wall_codes, frac, h, uf,
+                          vf, idx, idy, stage_a[s], stage_b[s])
         if carried.shape[0] > 0:
             O.advect_cells(buffers[src], buffers[inp], buffers[dst], carried, carried_vel, h, idx,
                            idy, stage_a[s], stage_b[s])
@@ -83,16 +90,16 @@ def _advection_substep(buffers, inp, keep, spans, h, uf, vf, idx, idy, stage_a, 
 
 @_jit
 def first_half_step(buffers, cur, spans, dt, speed, dx, dy, kind, stage_a, stage_b, frozen,
-                    frozen_info):
+                    frozen_info, wall, wall_codes, frac, uf, vf):
     """``Q_0 = N(Δt_0/2) P_0``: the first half step of normal motion; returns the buffer."""
     return _normal_substep(kind, buffers, cur, cur, spans, 0.5 * dt, speed, 1.0 / dx, 1.0 / dy,
-                           stage_a, stage_b, frozen, frozen_info)
+                           stage_a, stage_b, frozen, frozen_info, wall, wall_codes, frac, uf, vf)
 
 
 @_jit
 def advance(buffers, cur, level, spans, edges, uf, vf, stack_u, stack_v, slots, weights, arrival,
             goals, goal_phi, goal_time, geom, t, dt, dt_next, speed, kind, stage_a, stage_b,
-            carried, carried_vel, frozen, frozen_info):
+            carried, carried_vel, frozen, frozen_info, wall, wall_codes, frac, goal_weights):
     """Advance ``Q = buffers[cur]`` by a step ``dt`` (the next one being ``dt_next``) and the
     level set at the time levels, ``level``, from ``t`` to ``t + dt``.
 
@@ -110,9 +117,9 @@ def advance(buffers, cur, level, spans, edges, uf, vf, stack_u, stack_v, slots, 
     idy = 1.0 / dy
     K.interpolate_faces(stack_u, stack_v, slots, weights, uf, vf, spans)
     r = _advection_substep(buffers, cur, cur, spans, dt, uf, vf, idx, idy, stage_a, stage_b,
-                           carried, carried_vel)
+                           carried, carried_vel, wall, wall_codes, frac)
     q = _normal_substep(kind, buffers, r, r, spans, 0.5 * (dt + dt_next), speed, idx, idy,
-                        stage_a, stage_b, frozen, frozen_info)
+                        stage_a, stage_b, frozen, frozen_info, wall, wall_codes, frac, uf, vf)
     theta = dt / (dt + dt_next) if dt + dt_next > 0.0 else 1.0
     if frozen.shape[0] > 0:
         O.hold_arrival(arrival, frozen, -np.inf)
@@ -122,7 +129,8 @@ def advance(buffers, cur, level, spans, edges, uf, vf, stack_u, stack_v, slots, 
     for k in range(goals.shape[0]):
         if not np.isnan(goal_time[k]):
             continue
-        new = K.bilinear_padded(level, goals[k, 0], goals[k, 1], x0, y0, dx, dy, nx, ny)
+        new = K.bilinear_padded(level, goals[k, 0], goals[k, 1], x0, y0, dx, dy, nx, ny,
+                                goal_weights[k])
         old = goal_phi[k]
         if new <= 0.0:
             goal_time[k] = t + dt * (old / (old - new) if old > 0.0 else 0.0)

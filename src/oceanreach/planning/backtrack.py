@@ -13,7 +13,17 @@ backward in time (classical RK4), and after each step project the point back ont
   :mod:`oceanreach.levelset.start`);
 * **where optimal routes meet**: T has a ridge (a kink). Gradients are taken one-sided towards
   the earlier-reached neighbour wherever the two one-sided slopes disagree, so each route follows
-  one of the two branches; a goal on a ridge is flagged (``Route.unique = False``).
+  one of the two branches; a goal on a ridge is flagged (``Route.unique = False``);
+* **the coast**: the field is read only from cell centres in sight across the water
+  (:mod:`oceanreach.planning.field`), a step whose chord would cross the coast stops short of
+  it, and where the route comes into reach of a convex corner of the coast that the front
+  reached early enough to have brought it there (:mod:`oceanreach.levelset.vertices`), it runs
+  straight to the corner: the optimal routes into a headland's shadow touch it.
+
+The route's times are then those of a vehicle flying its polyline at speed F
+(:func:`oceanreach.planning.fly.fly`): the route is exactly flyable, and its arrival time is its
+own. ``info["front_arrival"]`` keeps the time the front reached the goal; the two agree to the
+solve's accuracy.
 """
 
 from __future__ import annotations
@@ -21,9 +31,12 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
+from oceanreach.coast import clear_one, first_crossing_edge
 from oceanreach.errors import BacktrackFailure
 from oceanreach.levelset.result import ReachResult
 from oceanreach.levelset.start import signed_distance
+from oceanreach.planning.field import axis_gradient, sample
+from oceanreach.planning.fly import fly
 from oceanreach.planning.route import Route
 
 __all__ = ["arrival_gradient", "backtrack"]
@@ -34,58 +47,9 @@ MAX_GAP = 2.0
 
 
 
-def _axis_gradient(T: np.ndarray, axis: int, h: float) -> np.ndarray:
-    """Derivative of T along one axis: centred where smooth, one-sided towards the smaller
-    (upwind) neighbour at kinks and next to unreached or land cells, and zero across a channel
-    one cell wide (land on both sides: the front cannot have come from either)."""
-    T = np.asarray(T, dtype=float)
-    out = np.empty_like(T)
-    _gradient_kernel(T if axis == 1 else T.T, float(h), out if axis == 1 else out.T)
-    return out
-
-
-@nb.njit(cache=True)
-def _gradient_kernel(T, h, out):  # pragma: no cover - compiled
-    # _axis_gradient along the last axis (rows of T), element by element
-    nan = np.nan
-    for a in range(T.shape[0]):
-        n = T.shape[1]
-        for b in range(n):
-            c = T[a, b]
-            tm = T[a, b - 1] if b > 0 else nan
-            tp = T[a, b + 1] if b < n - 1 else nan
-            dm = (c - tm) / h
-            dp = (tp - c) / h
-            if np.isnan(dp):
-                g = dm
-            elif np.isnan(dm):
-                g = dp
-            elif abs(dp - dm) > 0.5 * max(abs(dp), abs(dm)):  # a kink: one-sided, upwind
-                g = dm if tm <= tp else dp
-            else:
-                g = 0.5 * (dm + dp)
-            if np.isnan(tm) and np.isnan(tp) and np.isfinite(c):
-                g = 0.0
-            out[a, b] = g
-
-
 def arrival_gradient(result: ReachResult) -> tuple[np.ndarray, np.ndarray]:
     """``∇T`` at the cell centres, shapes (ny, nx); NaN where T is unknown."""
-    T = result.arrival
-    return _axis_gradient(T, 1, result.grid.dx), _axis_gradient(T, 0, result.grid.dy)
-
-
-def _into_water(grid, p: np.ndarray) -> np.ndarray:
-    """The point, moved into the domain and, if it fell into a land cell, onto the nearest
-    point of a neighbouring water cell: the front lives in water cells only, so the route
-    does too (the coast is the cells' staircase)."""
-    p = np.array([np.clip(p[0], grid.x[0], grid.x[1]), np.clip(p[1], grid.y[0], grid.y[1])])
-    if grid.land is None:
-        return p
-    j, i = grid.cell_of(p[0], p[1])
-    if not grid.land[j, i]:
-        return p
-    return into_water_many(grid, p[None])[0]
+    return axis_gradient(result.arrival, result.grid)
 
 
 def into_water_many(grid, p: np.ndarray) -> np.ndarray:
@@ -148,28 +112,6 @@ def causal(T: np.ndarray, grid, speed: float, t_start: float, sweeps: int = 10_0
     return T
 
 
-def _reanchor(grid, T: np.ndarray, p: np.ndarray, t: float, lag: float) -> np.ndarray:
-    """``p``, or — when the field says the front reached ``p`` more than ``lag`` after ``t``
-    (the route is ahead of the front, which happens in channels a cell or two wide, where the
-    discrete field has local minima the gradient cannot lead out of) — the centre of the
-    nearest water cell within two cells reached by ``t`` (the latest such arrival first)."""
-    i = int(np.clip((p[0] - grid.x[0]) / grid.dx, 0, grid.nx - 1))
-    j = int(np.clip((p[1] - grid.y[0]) / grid.dy, 0, grid.ny - 1))
-    here = T[j, i]
-    if np.isfinite(here) and here <= t + lag:
-        return p
-    j0, j1, i0, i1 = max(j - 2, 0), min(j + 3, grid.ny), max(i - 2, 0), min(i + 3, grid.nx)
-    block = T[j0:j1, i0:i1]
-    ok = np.isfinite(block) & (block <= t)
-    if not ok.any():
-        return p
-    jj, ii = np.nonzero(ok)
-    xc, yc = grid.xc[i0 + ii], grid.yc[j0 + jj]
-    d = np.hypot(xc - p[0], yc - p[1])
-    k = int(np.lexsort((d, -block[jj, ii]))[0])
-    return np.array([xc[k], yc[k]])
-
-
 def _out_of_obstacles(obstacles, p: np.ndarray, t: float, clearance: float) -> np.ndarray:
     """The point, pushed out along the distance gradient of any obstacle it is closer to
     than ``clearance`` at time ``t``: the front never holds points inside an obstacle, so
@@ -188,14 +130,10 @@ def _out_of_obstacles(obstacles, p: np.ndarray, t: float, clearance: float) -> n
     return p
 
 
-def _bilinear(fields, j, i, tx, ty):
-    # bilinear values of cell-centred fields from cell (j, i) at fractions (tx, ty), weighting
-    # the finite corners only
-    return [_bilinear_one(f, j, i, tx, ty) for f in fields]
-
-
 @nb.njit(cache=True)
 def _bilinear_one(f, j, i, tx, ty):  # pragma: no cover - compiled
+    # bilinear value of a cell-centred field from cell (j, i) at fractions (tx, ty), weighting
+    # the finite corners only
     w = ((1 - tx) * (1 - ty), tx * (1 - ty), (1 - tx) * ty, tx * ty)
     v = (f[j, i], f[j, i + 1], f[j + 1, i], f[j + 1, i + 1])
     num = 0.0
@@ -207,38 +145,24 @@ def _bilinear_one(f, j, i, tx, ty):  # pragma: no cover - compiled
     return num / den if den > 1e-12 else np.nan
 
 
-@nb.njit(cache=True)
-def _levels_at(P, dx, dy, j, i, tx, ty):  # pragma: no cover - compiled
-    # φ and its gradient (as _axis_gradient) on the block P, bilinear at cell (j, i) + (tx, ty)
-    gx = np.empty_like(P)
-    gy = np.empty_like(P)
-    _gradient_kernel(P, dx, gx)
-    _gradient_kernel(P.T, dy, gy.T)
-    return (_bilinear_one(P, j, i, tx, ty), _bilinear_one(gx, j, i, tx, ty),
-            _bilinear_one(gy, j, i, tx, ty))
-
-
 class _Field:
-    """Bilinear interpolation of cell-centred fields that ignores NaN corners."""
+    """The arrival-time field and its gradient at a point, read across the water only."""
 
-    def __init__(self, grid, *fields):
-        self.grid = grid
-        self.fields = fields
+    def __init__(self, grid, T, gx, gy):
+        coast = grid.coast
+        self.args = (T, gx, gy)
+        self.coast = (coast.edges, coast.ptr, coast.idx, coast.land, grid._geom)
 
     def __call__(self, x: float, y: float):
-        g = self.grid
-        fx = min(max((x - g.x[0]) / g.dx - 0.5, 0.0), g.nx - 1.0)
-        fy = min(max((y - g.y[0]) / g.dy - 0.5, 0.0), g.ny - 1.0)
-        i = min(int(fx), g.nx - 2)
-        j = min(int(fy), g.ny - 2)
-        return _bilinear(self.fields, j, i, fx - i, fy - j)
+        return sample(*self.args, 0, 0, float(x), float(y), *self.coast)
 
 
 class _Levels:
     """The level set φ(x, s) kept by the solve among moving obstacles (the reachable set is
     then not monotone in time, and a route may pass a point after the front first reached it):
-    values and gradients on the 4 × 4 cells around the point at time s, interpolated
-    bilinearly. The route is backtracked on the zero level of φ(·, s) (Eq. 8 as written)."""
+    values and gradients on the 4 × 4 cells around the point at time s, read across the water
+    as the arrival-time field is. The route is backtracked on the zero level of φ(·, s)
+    (Eq. 8 as written)."""
 
     def __init__(self, grid, history):
         self.grid = grid
@@ -251,8 +175,26 @@ class _Levels:
         i = min(int(fx), g.nx - 2)
         j = min(int(fy), g.ny - 2)
         j0, i0 = max(j - 1, 0), max(i - 1, 0)
-        P = self.history.block(s, slice(j0, min(j + 3, g.ny)), slice(i0, min(i + 3, g.nx)))
-        return _levels_at(P, float(g.dx), float(g.dy), j - j0, i - i0, fx - i, fy - j)
+        j1, i1 = min(j + 3, g.ny), min(i + 3, g.nx)
+        P = self.history.block(s, slice(j0, j1), slice(i0, i1))
+        return _block_sample(self.grid, P, j0, i0, x, y)
+
+
+def _block_sample(grid, P, j0, i0, x, y):
+    # sample() on a block P of the field whose first cell is (j0, i0)
+    from oceanreach.planning.field import _gradient_rows
+
+    coast = grid.coast
+    j1, i1 = j0 + P.shape[0], i0 + P.shape[1]
+    gx = np.empty_like(P)
+    gy = np.empty_like(P)
+    _gradient_rows(P, float(grid.dx), np.ascontiguousarray(coast.open_x[j0:j1, i0:i1 + 1]), gx)
+    gyt = np.empty_like(P.T)
+    _gradient_rows(np.ascontiguousarray(P.T), float(grid.dy),
+                   np.ascontiguousarray(coast.open_y[j0:j1 + 1, i0:i1].T), gyt)
+    gy[:] = gyt.T
+    return sample(np.ascontiguousarray(P), gx, gy, j0, i0, float(x), float(y), coast.edges,
+                  coast.ptr, coast.idx, coast.land, grid._geom)
 
 
 class _Untimed:
@@ -304,29 +246,117 @@ def kept_out(xy: np.ndarray, keep_out, lo: int, hi: int) -> np.ndarray:
     return out
 
 
+class _Corners:
+    """The corners of the coast the front reached, for the backtracking: where the route comes
+    within ``reach`` of one that can have brought it there by its time, it runs straight to it."""
+
+    def __init__(self, result: ReachResult, reach: float):
+        c = result.corners
+        times = result.corner_times
+        ok = np.isfinite(times) if c is not None else np.zeros(0, dtype=bool)
+        self.xy = c.xy[ok] if c is not None else np.zeros((0, 2))
+        self.out = c.out[ok] if c is not None else np.zeros((0, 2))
+        self.t = times[ok]
+        self.reach = reach
+        self.used = np.zeros(len(self.t), dtype=bool)
+        self.tree = None
+        if len(self.t):
+            from scipy.spatial import cKDTree
+
+            self.tree = cKDTree(self.xy)
+
+    def source(self, p, t, flow, speed, tol, coast):
+        """``(index, corner point just off the coast, leg time)`` of a corner that explains
+        reaching ``p`` at ``t`` — seen from p, its own time plus the straight leg from it no later
+        than ``t + tol`` — or None (the nearest such corner when several do)."""
+        if self.tree is None:
+            return None
+        best = None
+        for k in sorted(self.tree.query_ball_point(p, self.reach)):
+            if self.used[k]:
+                continue
+            P = self.xy[k] + 1e-3 * self.reach * self.out[k]
+            if not clear_one(P[0], P[1], p[0], p[1], *coast):
+                continue
+            u, v = flow.velocity_at(P[0], P[1], self.t[k])
+            leg = _leg(p - P, u, v, speed)
+            if self.t[k] + leg <= t + tol:
+                d = float(np.hypot(*(p - P)))
+                if best is None or d < best[3]:
+                    best = (k, P, leg, d)
+        return None if best is None else best[:3]
+
+
+def _leg(d, u, v, speed):
+    # time of the straight leg d at constant heading in the current (u, v)
+    L = float(np.hypot(d[0], d[1]))
+    if L == 0.0:
+        return 0.0
+    du = (d[0] * u + d[1] * v) / L
+    disc = speed * speed - (u * u + v * v) + du * du
+    if disc <= 0.0:
+        return np.inf
+    s = du + np.sqrt(disc)
+    return L / s if s > 0.0 else np.inf
+
+
+def _chord_cells(p0, p1, geom) -> np.ndarray:
+    # the cells of the box around a chord (the chord stays within them)
+    x0, y0, dx, dy, nx, ny = geom
+    nx, ny = int(nx), int(ny)
+    i0, i1 = sorted(int(np.floor((q - x0) / dx)) for q in (p0[0], p1[0]))
+    j0, j1 = sorted(int(np.floor((q - y0) / dy)) for q in (p0[1], p1[1]))
+    return np.array([j * nx + i for j in range(max(j0, 0), min(j1, ny - 1) + 1)
+                     for i in range(max(i0, 0), min(i1, nx - 1) + 1)], dtype=np.int64)
+
+
+def _clip(p0, p1, coast, geom):
+    """``p1``, or — when the chord from ``p0`` (in the water) crosses the coast — the motion
+    along the coast: the chord's part along the first edge it crosses (the route slides along
+    the coast as a vehicle held off it does), stopped short of any further crossing."""
+    edges, ptr, idx, land = coast
+    if clear_one(p0[0], p0[1], p1[0], p1[1], edges, ptr, idx, land, geom):
+        return p1
+    f, k = first_crossing_edge(p0[0], p0[1], p1[0], p1[1], edges, ptr, idx, _chord_cells(p0, p1, geom))
+    if k >= 0:
+        e = edges[k, 2:] - edges[k, :2]
+        e = e / np.hypot(*e)
+        slide = p0 + float(np.dot(p1 - p0, e)) * e
+        if clear_one(p0[0], p0[1], slide[0], slide[1], edges, ptr, idx, land, geom):
+            return slide
+        f2, _ = first_crossing_edge(p0[0], p0[1], slide[0], slide[1], edges, ptr, idx,
+                                    _chord_cells(p0, slide, geom))
+        return p0 + max(f2 - 1e-3, 0.0) * (slide - p0)
+    return p0 + max(f - 1e-3, 0.0) * (p1 - p0)
+
+
 def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "vehicle",
               step: float | None = None, keep_out=None) -> Route:
-    """The time-optimal route from ``result.start`` to ``goal`` (Eq. 8); ``keep_out(p) -> p``,
-    if given, moves each backtracked point off land that the grid's cells do not resolve (the
-    coastline's polygons, :meth:`oceanreach.geo.Coastline.keep_off`)."""
+    """The time-optimal route from ``result.start`` to ``goal`` (Eq. 8), flown at the vehicle's
+    speed (its times and headings those of a vehicle holding it, its arrival time its own);
+    ``keep_out(p) -> p``, if given, moves each backtracked point (used by callers that know of
+    land the grid was not given)."""
     grid, flow, F, disc = result.grid, result.flow, result.speed, result.disc
+    coast = grid.coast
+    geom = grid._geom
+    coast_args = (coast.edges, coast.ptr, coast.idx, coast.land)
     # on the kept level sets when the solve kept them (among moving obstacles, or asked)
     levels = result.history is not None
     if levels:
         field = _Levels(grid, result.history)
     t_disc = disc.t0 + disc.tau
     vmax = flow.max_speed(result.t0, arrival_time) or 0.0
-    arrival = result.arrival
     if not levels and arrival_time > t_disc:
         # the causal field and its gradients, once per solve and speed bound
         key = ("causal", F + vmax)
         if key not in result.derived:
-            T = causal(arrival, grid, F + vmax, t_disc)
-            gx, gy = _axis_gradient(T, 1, grid.dx), _axis_gradient(T, 0, grid.dy)
-            result.derived[key] = (T, _Untimed(_Field(grid, T, gx, gy)))
-        arrival, field = result.derived[key]
+            T = causal(result.arrival, grid, F + vmax, t_disc)
+            gx, gy = axis_gradient(T, grid)
+            result.derived[key] = _Untimed(_Field(grid, T, gx, gy))
+        field = result.derived[key]
     if step is None:
         step = 0.5 * min(grid.dx, grid.dy) / (F + vmax)
+    cell = min(grid.dx, grid.dy)
 
     def vel(p, t):
         # (an intermediate Runge–Kutta point may stray past a wall: take the wall's current)
@@ -341,15 +371,18 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
             return fallback
         return np.array([ax, ay]) / n
 
+    def done(xy, unique=True):
+        t, heading = fly(xy, result.t0, F, flow, name=name)
+        return Route(t=t, xy=xy, heading=heading, speed=F, start=tuple(result.start),
+                     goal=tuple(goal), t0=result.t0, arrival_time=float(t[-1]), unique=unique,
+                     name=name, info={"front_arrival": float(arrival_time)})
+
     if arrival_time <= t_disc:
         # a goal the exact start front already holds: the ray that reaches it
-        t_arr, xy, heading = disc.track_until(goal, float(arrival_time))
-        if grid.land is not None:
-            xy = np.array([xy[0], *(_into_water(grid, q) for q in xy[1:-1]), xy[-1]])
+        _, xy, _ = disc.track_until(goal, float(arrival_time))
         if keep_out is not None:
             xy = kept_out(xy, keep_out, 1, len(xy) - 1)
-        return Route(t=t_arr, xy=xy, heading=heading, speed=F, start=tuple(result.start),
-                     goal=tuple(goal), t0=result.t0, arrival_time=float(arrival_time), name=name)
+        return done(xy)
     first, unique = _ridge_branch(result, field, goal, float(arrival_time))
     p = np.array(goal, dtype=float)
     t = float(arrival_time)
@@ -357,8 +390,8 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
     if n_prev is None:
         n_prev = np.array(goal) - np.array(result.start)
         n_prev = n_prev / max(np.hypot(*n_prev), 1e-300)
-    cell = min(grid.dx, grid.dy)
-    lag = 2.0 * cell / F  # ahead of the field by more than this: re-anchor (_reanchor)
+    corners = None if levels else _Corners(result, 2.0 * cell)
+    tol = 0.25 * cell / F  # a corner explains a point this much later than the route's time
     ts, ps = [t], [p.copy()]
     forced = first
     while t > t_disc + 1e-9 * step:
@@ -373,27 +406,38 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
         k2 = rhs(p + 0.5 * h * k1, t - 0.5 * h)
         k3 = rhs(p + 0.5 * h * k2, t - 0.5 * h)
         k4 = rhs(p + h * k3, t - h)
-        p = p + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+        q = p + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
         t -= h
-        # project onto the isochrone T = t (Appendix A.2)
-        Tp, ax, ay = field(p[0], p[1], t)
+        # project onto the isochrone T = t (Appendix A.2), by a fifth of the step at most: the
+        # route keeps to the field without a stretch faster than the vehicle
+        Tq, ax, ay = field(q[0], q[1], t)
         g2 = ax * ax + ay * ay
-        if np.isfinite(Tp) and g2 > 0:
-            # onto T = t, or onto φ(·, t) = 0 when the level sets are kept; never by more
-            # than a cell (a kink's one-sided gradient must not fling the point across a gap)
-            move = (Tp if levels else Tp - t) * np.array([ax, ay]) / g2
+        if np.isfinite(Tq) and g2 > 0:
+            move = (Tq if levels else Tq - t) * np.array([ax, ay]) / g2
             size = float(np.hypot(*move))
-            p = p - (move if size <= cell else move * (cell / size))
-        if not levels:
-            p = _reanchor(grid, arrival, p, t, lag)
+            cap = 0.2 * float(np.hypot(*(q - p)))
+            q = q - (move if size <= cap else move * (cap / size))
         if result.obstacles:
-            p = _out_of_obstacles(result.obstacles, p, t, 0.5 * cell)
-        p = _into_water(grid, p)
+            q = _out_of_obstacles(result.obstacles, q, t, 0.5 * cell)
         if keep_out is not None:
-            p = np.asarray(keep_out(p), dtype=float)
-        n_prev = normal(p, t, n_prev)
+            q = np.asarray(keep_out(q), dtype=float)
+        q = _clip(p, q, coast_args, geom)
+        p = q
         ts.append(t)
         ps.append(p.copy())
+        src = corners.source(p, t, flow, F, tol, (*coast_args, geom)) if corners is not None else None
+        if src is not None:
+            # straight to the corner: the route into its shadow touches it
+            k, P, leg = src
+            corners.used[k] = True
+            d = P - p
+            n_pts = int(np.ceil(np.hypot(*d) / (0.5 * cell)))
+            for m in range(1, n_pts + 1):
+                ts.append(t - leg * m / n_pts)
+                ps.append(p + d * m / n_pts)
+            t -= leg
+            p = ps[-1].copy()
+        n_prev = normal(p, t, n_prev)
     # inside the start front: the characteristic (the exact optimal route) ending there
     # (its end point, on the front, is replaced by the backtracked point at the same time)
     gap = abs(float(signed_distance(disc.polygon, ps[-1][None])[0]))
@@ -403,22 +447,9 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
             f"{t_disc:g} {gap / cell:.1f} cells away from that front (at ({ps[-1][0]:g}, "
             f"{ps[-1][1]:g})); the arrival-time field cannot be followed there (a passage "
             "narrower than the grid resolves?): refine the grid")
-    ray_t, ray_xy, ray_heading = disc.track(ps[-1])
-    n_ray = ray_t.size - 1
-    ray_t, ray_xy, ray_heading = ray_t[:-1], ray_xy[:-1], ray_heading[:-1]
-    if grid.land is not None:  # a ray may cut the corner of a land cell next to the start
-        ray_xy = np.array([ray_xy[0], *(_into_water(grid, q) for q in ray_xy[1:])]).reshape(-1, 2)
+    _, ray_xy, _ = disc.track(ps[-1])
+    ray_xy = ray_xy[:-1]
     if keep_out is not None:  # the start itself stays where it is
         ray_xy = kept_out(ray_xy, keep_out, 1, len(ray_xy))
-    t_arr = np.concatenate([ray_t, np.array(ts[::-1])])
     xy = np.concatenate([ray_xy, np.array(ps[::-1])])
-    # the reported headings are those that make the stored track consistent with Eq. (1):
-    # ĥ = (dX/dt − V)/|…| (second-order differences); on the start ray, the ray's own
-    ground = np.gradient(xy, t_arr, axis=0)
-    rel = np.array([ground[k] - vel(xy[k], t_arr[k]) for k in range(t_arr.size)])
-    heading = np.arctan2(rel[:, 1], rel[:, 0])
-    heading[:n_ray] = ray_heading
-    return Route(
-        t=t_arr, xy=xy, heading=heading, speed=F, start=tuple(result.start), goal=tuple(goal),
-        t0=result.t0, arrival_time=float(arrival_time), unique=unique, name=name,
-    )
+    return done(xy, unique)

@@ -117,7 +117,7 @@ def plan_many(
         miss = miss_distance(route, flow) if simulate else float("nan")
         clearances = check_clearance(route, result.obstacles, grid)
         routes.append(replace(route, miss_distance=miss, clearances=clearances,
-                              info={"reach": result}))
+                              info={**route.info, "reach": result}))
     return routes
 
 

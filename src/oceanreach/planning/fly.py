@@ -1,0 +1,104 @@
+"""Flying a polyline: the times and headings of a vehicle that follows it at its speed.
+
+A route is what a vehicle does: it holds the heading that keeps it on each straight stretch at
+its speed through the water F. On a stretch ``a → b`` in the current V the ground speed along
+``d̂ = (b − a)/|b − a|`` is
+
+    s = d̂·V + √(F² − |V|² + (d̂·V)²),        heading ĥ = (s d̂ − V) / F,
+
+and the stretch takes ``|b − a| / s``, the current taken at the stretch's middle (the middle in
+time found by one fixed-point step: second order in the stretch's length). A stretch with no
+positive ground speed cannot be flown: the route is wrong, and it is an error to return it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from oceanreach.errors import BacktrackFailure
+
+__all__ = ["fly", "implied_speed_ratio"]
+
+
+def _ground(d, u, v, speed):
+    # ground speed along the unit vector d and the heading that holds it; NaN if none does
+    du = d[0] * u + d[1] * v
+    disc = speed * speed - (u * u + v * v) + du * du
+    if disc < 0.0:
+        return np.nan, np.nan
+    s = du + np.sqrt(disc)
+    if s <= 0.0:
+        return np.nan, np.nan
+    return s, np.arctan2(s * d[1] - v, s * d[0] - u)
+
+
+def fly(xy: np.ndarray, t_start: float, speed, flow, *, name: str = "route"):
+    """Times (n,) and headings (n,) of a vehicle flying the polyline ``xy`` (n, 2) from
+    ``t_start`` at ``speed`` through the water (a number, or an array (n - 1,) per stretch).
+
+    ``heading[k]`` is held from ``t[k]`` to ``t[k + 1]`` (the last repeats the one before).
+
+    Raises
+    ------
+    BacktrackFailure
+        When a stretch has no positive ground speed: the current along it is stronger than the
+        vehicle (the plan is wrong there).
+    """
+    xy = np.asarray(xy, dtype=float)
+    n = xy.shape[0]
+    speeds = np.broadcast_to(np.asarray(speed, dtype=float), (max(n - 1, 0),))
+    t = np.empty(n)
+    heading = np.zeros(n)
+    t[0] = t_start
+    for k in range(n - 1):
+        a, b = xy[k], xy[k + 1]
+        d = b - a
+        L = float(np.hypot(d[0], d[1]))
+        if L == 0.0:
+            t[k + 1] = t[k]
+            heading[k] = heading[k - 1] if k else 0.0
+            continue
+        d = d / L
+        F = float(speeds[k])
+        mid = 0.5 * (a + b)
+        u, v = flow.velocity_at(a[0], a[1], t[k])
+        s, h = _ground(d, u, v, F)
+        if np.isfinite(s):  # the current at the middle, at the middle time
+            u, v = flow.velocity_at(mid[0], mid[1], t[k] + 0.5 * L / s)
+            s, h = _ground(d, u, v, F)
+        if not np.isfinite(s):
+            raise BacktrackFailure(
+                f"route {name!r}: the stretch from ({a[0]:g}, {a[1]:g}) to ({b[0]:g}, {b[1]:g}) "
+                f"at t = {t[k]:g} cannot be flown at speed {F:g}: the current there ({u:g}, "
+                f"{v:g}) is stronger along it")
+        t[k + 1] = t[k] + L / s
+        heading[k] = h
+    if n > 1:
+        heading[-1] = heading[-2]
+    return t, heading
+
+
+def implied_speed_ratio(t: np.ndarray, xy: np.ndarray, flow, speed: float, stretch: float) -> float:
+    """The largest speed through the water, as a multiple of ``speed``, that the route's own
+    times imply over any stretch of at least ``stretch`` (length) along it: ground velocity
+    over the stretch minus the current at its middle (the middle point, the middle time)."""
+    t = np.asarray(t, dtype=float)
+    xy = np.asarray(xy, dtype=float)
+    s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(xy, axis=0).T))])
+    worst = 0.0
+    j = 0
+    for i in range(len(t)):
+        j = max(j, i + 1)
+        while j < len(t) and s[j] - s[i] < stretch:
+            j += 1
+        if j >= len(t):
+            break
+        dt = t[j] - t[i]
+        if dt <= 0:
+            return float("inf")
+        tm = 0.5 * (t[i] + t[j])
+        pm = 0.5 * (xy[i] + xy[j])
+        u, v = flow.velocity_at(pm[0], pm[1], tm)
+        g = (xy[j] - xy[i]) / dt
+        worst = max(worst, float(np.hypot(g[0] - u, g[1] - v)) / speed)
+    return worst
