@@ -12,7 +12,8 @@ local order log2(e(h) / e(h/2)) of the finest pair. Studies:
 * ``preset``: the presets as they are (the start front is 3 cells or 5 % of the domain,
   whichever is larger: here 0.05 on every grid but the coarsest);
 * ``r0``: the start front held at a fixed radius R0 = 0.06 (start_radius = R0 / h cells), with
-  the band half-width at the default (12 cells), 8 and 16 cells;
+  the preset's band half-width, the narrowest it allows (``Settings.rebuild_distance`` + 3
+  cells: rebuilt most often) and 8 cells wider;
 * ``norebuild``: fixed R0 and a band wider than the domain (band_width = 2 n cells), so the
   band is never rebuilt.
 
@@ -67,8 +68,8 @@ STUDIES = {
     # name: (grids, start radius fixed in physical units?, band half-width in cells or None)
     "preset": ((50, 100, 200), False, None),
     "r0": ((50, 100, 200, 400), True, None),
-    "r0-band8": ((50, 100, 200, 400), True, 8.0),
-    "r0-band16": ((50, 100, 200, 400), True, 16.0),
+    "r0-narrow": ((50, 100, 200, 400), True, "narrow"),
+    "r0-wide": ((50, 100, 200, 400), True, "wide"),
     "norebuild": ((50, 100, 200), True, "domain"),
 }
 
@@ -98,14 +99,17 @@ MEASURED = {
 def settings_for(study, preset, n):
     _, fixed_r0, band = STUDIES[study]
     h = 1.0 / n
+    base = orc.Settings.preset(preset)
     changes = {}
     if fixed_r0:
         changes["start_radius"] = R0 / h
     if band == "domain":
         changes["band_width"] = 2.0 * n
-    elif band is not None:
-        changes["band_width"] = band
-    return orc.Settings.preset(preset).replace(**changes)
+    elif band == "narrow":
+        changes["band_width"] = base.rebuild_distance + 3.0
+    elif band == "wide":
+        changes["band_width"] = base.band_width + 8.0
+    return base.replace(**changes)
 
 
 def rms_error(study, preset, n):

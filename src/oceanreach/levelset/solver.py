@@ -291,8 +291,9 @@ def reach(
                                     frac, goal_weights)
             if active.shape[0]:
                 corner_step(active, corners.xy, corners.fit_ptr, corners.fit_cell, corners.src_ptr,
-                            corners.src_cell, corners.src_d, c_reached, c_prev, c_done, level,
-                            buffers[cur], arrival, uf, vf, codes, geom, t, dt, dt_next, F)
+                            corners.src_cell, corners.src_d, corners.nb_ptr, corners.nb_corner,
+                            c_reached, c_prev, c_done, level, buffers[cur], arrival, uf, vf, codes,
+                            geom, t, dt, dt_next, F)
             cell_steps += band_cells
             t += dt
             dt = dt_next

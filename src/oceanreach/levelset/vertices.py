@@ -50,6 +50,8 @@ class Corners:
     src_d: np.ndarray
     cell_ptr: np.ndarray
     cell_corner: np.ndarray
+    nb_ptr: np.ndarray  # CSR over corners: the corners within 3 cells that see each corner
+    nb_corner: np.ndarray
 
     @property
     def count(self) -> int:
@@ -74,13 +76,21 @@ def _mask_corners(land: np.ndarray, geom) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _polygon_corners(geometry, geom, min_turn: float) -> tuple[np.ndarray, np.ndarray]:
-    """Convex corners of land polygons (turning by more than ``min_turn`` radians towards the
-    land), and the bisector pointing into the water."""
+    """Convex corners of land polygons at the grid's scale, and the bisector pointing into the
+    water: the vertices of the outline simplified to a quarter of a cell (each one of the
+    polygon's own) where it turns by more than ``min_turn`` radians towards the land, no two
+    within a cell and a half (the sharper stays).
+
+    A coast drawn to metres (GSHHG) turns at every vertex, a few per hundred metres; corners that
+    close share one front, and their times, read from a level set the grid cannot resolve between
+    them, would only add their errors."""
     import shapely
 
     x0, y0, dx, dy, nx, ny = geom
-    poly = shapely.orient_polygons(shapely.make_valid(geometry), exterior_cw=False)
-    pts, outs = [], []
+    h = max(dx, dy)
+    poly = shapely.simplify(shapely.make_valid(geometry), 0.25 * h, preserve_topology=True)
+    poly = shapely.orient_polygons(poly, exterior_cw=False)
+    pts, outs, turns = [], [], []
     for part in shapely.get_parts(poly):
         if part.geom_type != "Polygon":
             continue
@@ -103,14 +113,34 @@ def _polygon_corners(geometry, geom, min_turn: float) -> tuple[np.ndarray, np.nd
             ok = keep & (nb_ > 0)
             pts.append(c[ok])
             outs.append(bis[ok] / nb_[ok, None])
+            turns.append(turn[ok])
     if not pts:
         return np.zeros((0, 2)), np.zeros((0, 2))
-    xy, out = np.vstack(pts), np.vstack(outs)
+    xy, out, turn = np.vstack(pts), np.vstack(outs), np.concatenate(turns)
     inside = (xy[:, 0] > x0) & (xy[:, 0] < x0 + nx * dx) & (xy[:, 1] > y0) & (xy[:, 1] < y0 + ny * dy)
-    return xy[inside], out[inside]
+    xy, out, turn = xy[inside], out[inside], turn[inside]
+    keep = _sparse(xy, turn, 1.5 * h)
+    return xy[keep], out[keep]
 
 
-def corners_of(grid, radius: float, min_turn: float = np.radians(5.0)) -> Corners:
+def _sparse(xy: np.ndarray, weight: np.ndarray, spacing: float) -> np.ndarray:
+    """Indices of points no two of which are within ``spacing``, the heavier first."""
+    if len(xy) == 0:
+        return np.zeros(0, dtype=np.int64)
+    from scipy.spatial import cKDTree
+
+    tree = cKDTree(xy)
+    taken = np.zeros(len(xy), dtype=bool)
+    blocked = np.zeros(len(xy), dtype=bool)
+    for k in np.lexsort((np.arange(len(xy)), -weight)):  # heaviest first, then in order
+        if blocked[k]:
+            continue
+        taken[k] = True
+        blocked[tree.query_ball_point(xy[k], spacing)] = True
+    return np.flatnonzero(taken)
+
+
+def corners_of(grid, radius: float, min_turn: float = np.radians(10.0)) -> Corners:
     """The convex corners of ``grid``'s coast with the cells within ``radius`` (length units) of
     each that see it."""
     coast = grid.coast
@@ -171,6 +201,34 @@ def _sources(xy, out, edges, ptr, idx, land, geom, radius):  # pragma: no cover 
     return src[:ns], srcd[:ns], fit[:nf]
 
 
+@nb.njit(cache=True)
+def _neighbours(xy, out, edges, ptr, idx, land, geom, reach):  # pragma: no cover - compiled
+    # (a, b) pairs of corners within ``reach`` of each other that see each other (both ways)
+    V = xy.shape[0]
+    eps = 1e-7 * min(geom[2], geom[3])
+    # the corners sorted along x, to look only at those within reach
+    order = np.argsort(xy[:, 0])
+    pairs = []
+    for a_ in range(V):
+        a = order[a_]
+        for b_ in range(a_ + 1, V):
+            b = order[b_]
+            if xy[b, 0] - xy[a, 0] > reach:
+                break
+            if np.hypot(xy[b, 0] - xy[a, 0], xy[b, 1] - xy[a, 1]) > reach:
+                continue
+            if clear_one(xy[a, 0] + eps * out[a, 0], xy[a, 1] + eps * out[a, 1],
+                         xy[b, 0] + eps * out[b, 0], xy[b, 1] + eps * out[b, 1],
+                         edges, ptr, idx, land, geom):
+                pairs.append((a, b))
+                pairs.append((b, a))
+    res = np.empty((len(pairs), 2), dtype=np.int64)
+    for k in range(len(pairs)):
+        res[k, 0] = pairs[k][0]
+        res[k, 1] = pairs[k][1]
+    return res
+
+
 def _csr(owner: np.ndarray, n: int) -> np.ndarray:
     counts = np.bincount(owner, minlength=n)
     return np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
@@ -194,11 +252,16 @@ def _build(xy, out, coast, geom, radius) -> Corners:
     key = cj * NX + ci
     order = np.argsort(key, kind="stable")
     cell_ptr = _csr(key, (ny + 2 * g) * NX)
+    pairs = _neighbours(np.ascontiguousarray(xy), np.ascontiguousarray(out), coast.edges, coast.ptr,
+                        coast.idx, coast.land, np.asarray(geom, dtype=float),
+                        3.0 * max(geom[2], geom[3]))
+    pairs = pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))] if len(pairs) else pairs.reshape(0, 2)
     return Corners(
         xy=np.ascontiguousarray(xy, dtype=float), out=np.ascontiguousarray(out, dtype=float),
         fit_ptr=fit_ptr, fit_cell=np.ascontiguousarray(fit[:, 1:] + g),
         src_ptr=_csr(src[:, 0], V), src_cell=np.ascontiguousarray(src[:, 1:] + g),
-        src_d=np.ascontiguousarray(srcd), cell_ptr=cell_ptr, cell_corner=order.astype(np.int64))
+        src_d=np.ascontiguousarray(srcd), cell_ptr=cell_ptr, cell_corner=order.astype(np.int64),
+        nb_ptr=_csr(pairs[:, 0], V), nb_corner=np.ascontiguousarray(pairs[:, 1]))
 
 
 @nb.njit(cache=True)
@@ -277,8 +340,9 @@ def _leg_time(dx_, dy_, u, v, speed):  # pragma: no cover - compiled
 
 
 @nb.njit(cache=True)
-def corner_step(active, xy, fit_ptr, fit_cell, src_ptr, src_cell, src_d, reached, phi_prev, done,
-                level, cur, arrival, uf, vf, codes, geom, t, dt, dt_next, speed):  # pragma: no cover
+def corner_step(active, xy, fit_ptr, fit_cell, src_ptr, src_cell, src_d, nb_ptr, nb_corner, reached,
+                phi_prev, done, level, cur, arrival, uf, vf, codes, geom, t, dt, dt_next,
+                speed):  # pragma: no cover
     """After a step from ``t`` to ``t + dt``: the active corners the front has now reached get
     their time (where the level set fitted at them changes sign, linear in time), and every
     reached corner lowers the level set ``level`` (at t + dt) and ``cur`` (half a normal step
@@ -302,7 +366,26 @@ def corner_step(active, xy, fit_ptr, fit_cell, src_ptr, src_cell, src_d, reached
             phi_prev[v] = val
             if val > 0.0:
                 continue
-            reached[v] = t + dt * (prev / (prev - val)) if prev > 0.0 and np.isfinite(prev) else t1
+            tp = t + dt * (prev / (prev - val)) if prev > 0.0 and np.isfinite(prev) else t1
+            # where the front comes from a corner a cell or two away (a staircase, a jagged
+            # coast), it is that corner's own front, whose curvature the level set continued
+            # along its tangent cannot follow (up to a third of a cell early): the time by the
+            # straight leg from that corner is exact there, and never early
+            J = fit_cell[fit_ptr[v], 0]
+            I = fit_cell[fit_ptr[v], 1]
+            u = 0.5 * (uf[J, I] + uf[J, I + 1])
+            w = 0.5 * (vf[J, I] + vf[J + 1, I])
+            slack = 0.5 * max(dx, dy) / speed
+            chained = np.inf
+            for q in range(nb_ptr[v], nb_ptr[v + 1]):
+                b = nb_corner[q]
+                if np.isfinite(reached[b]):
+                    chained = min(chained, reached[b] + _leg_time(xy[v, 0] - xy[b, 0],
+                                                                    xy[v, 1] - xy[b, 1], u, w,
+                                                                    speed))
+            if chained <= tp + slack:
+                tp = max(tp, chained)
+            reached[v] = tp
         tp = reached[v]
         # the current at the corner: at the centre of the nearest cell that sees it
         J = fit_cell[fit_ptr[v], 0]

@@ -407,21 +407,28 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
         k3 = rhs(p + 0.5 * h * k2, t - 0.5 * h)
         k4 = rhs(p + h * k3, t - h)
         q = p + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
-        t -= h
-        # project onto the isochrone T = t (Appendix A.2), by a fifth of the step at most: the
-        # route keeps to the field without a stretch faster than the vehicle
-        Tq, ax, ay = field(q[0], q[1], t)
-        g2 = ax * ax + ay * ay
-        if np.isfinite(Tq) and g2 > 0:
-            move = (Tq if levels else Tq - t) * np.array([ax, ay]) / g2
-            size = float(np.hypot(*move))
-            cap = 0.2 * float(np.hypot(*(q - p)))
-            q = q - (move if size <= cap else move * (cap / size))
+        if levels:
+            # project onto the zero level of φ(·, t − h) (Appendix A.2), by a fifth of the step
+            # at most: the route keeps to the field without a stretch faster than the vehicle
+            t -= h
+            phi, ax, ay = field(q[0], q[1], t)
+            g2 = ax * ax + ay * ay
+            if np.isfinite(phi) and g2 > 0:
+                move = phi * np.array([ax, ay]) / g2
+                size = float(np.hypot(*move))
+                cap = 0.2 * float(np.hypot(*(q - p)))
+                q = q - (move if size <= cap else move * (cap / size))
         if result.obstacles:
             q = _out_of_obstacles(result.obstacles, q, t, 0.5 * cell)
         if keep_out is not None:
             q = np.asarray(keep_out(q), dtype=float)
         q = _clip(p, q, coast_args, geom)
+        if not levels:
+            # the route's time at its new point is the front's there (a step that the coast cut
+            # short has used less of it), but at least a tenth of a step earlier
+            Tq = field(q[0], q[1], t)[0]
+            t = min(float(Tq), t - 0.1 * h) if np.isfinite(Tq) else t - h
+            t = max(t, t_disc)
         p = q
         ts.append(t)
         ps.append(p.copy())

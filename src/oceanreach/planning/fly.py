@@ -36,7 +36,10 @@ def fly(xy: np.ndarray, t_start: float, speed, flow, *, name: str = "route"):
     """Times (n,) and headings (n,) of a vehicle flying the polyline ``xy`` (n, 2) from
     ``t_start`` at ``speed`` through the water (a number, or an array (n - 1,) per stretch).
 
-    ``heading[k]`` is held from ``t[k]`` to ``t[k + 1]`` (the last repeats the one before).
+    Each stretch is flown at the heading that holds it, which is the heading at its middle
+    time; the schedule at the points (``Route.heading``, interpolated linearly in time) is the
+    mean of the two stretches' headings around each (the first and last stretch's own at the
+    ends), so that it turns with the water to second order in the stretches' length.
 
     Raises
     ------
@@ -48,16 +51,15 @@ def fly(xy: np.ndarray, t_start: float, speed, flow, *, name: str = "route"):
     n = xy.shape[0]
     speeds = np.broadcast_to(np.asarray(speed, dtype=float), (max(n - 1, 0),))
     t = np.empty(n)
-    heading = np.zeros(n)
+    heading = np.zeros(max(n - 1, 1))  # of each stretch
     t[0] = t_start
     for k in range(n - 1):
         a, b = xy[k], xy[k + 1]
         d = b - a
         L = float(np.hypot(d[0], d[1]))
         if L == 0.0:
-            t[k + 1] = t[k]
-            heading[k] = heading[k - 1] if k else 0.0
-            continue
+            raise BacktrackFailure(f"route {name!r}: two consecutive points coincide at "
+                                   f"({a[0]:g}, {a[1]:g}), t = {t[k]:g}")
         d = d / L
         F = float(speeds[k])
         mid = 0.5 * (a + b)
@@ -73,9 +75,12 @@ def fly(xy: np.ndarray, t_start: float, speed, flow, *, name: str = "route"):
                 f"{v:g}) is stronger along it")
         t[k + 1] = t[k] + L / s
         heading[k] = h
-    if n > 1:
-        heading[-1] = heading[-2]
-    return t, heading
+    c, sn = np.cos(heading), np.sin(heading)
+    at = np.empty(n)
+    at[0], at[-1] = heading[0], heading[-1]
+    if n > 2:
+        at[1:-1] = np.arctan2(sn[:-1] + sn[1:], c[:-1] + c[1:])
+    return t, at
 
 
 def implied_speed_ratio(t: np.ndarray, xy: np.ndarray, flow, speed: float, stretch: float) -> float:

@@ -32,7 +32,7 @@ def test_one_solve_serves_all_goals(shared_and_single):
     assert all(r.info["reach"] is res for r in shared)
     assert res.goals == [tuple(map(float, g)) for g in GOALS]
     assert [r.goal for r in shared] == res.goals
-    assert [r.arrival_time for r in shared] == res.goal_times
+    assert [r.info["front_arrival"] for r in shared] == res.goal_times
     assert [r.name for r in shared] == [f"vehicle-{k + 1}" for k in range(len(GOALS))]
 
 
@@ -67,6 +67,6 @@ def test_routes_of_one_solve_share_its_backtracking_field(shared_and_single):
     assert list(res.derived) == [("causal", F + FLOW.max_speed(res.t0, res.t_end))]
     for route in shared:
         fresh = replace(res, derived={})
-        again = backtrack(fresh, route.goal, route.arrival_time)
+        again = backtrack(fresh, route.goal, route.info["front_arrival"])
         np.testing.assert_array_equal(again.xy, route.xy)
         np.testing.assert_array_equal(again.heading, route.heading)

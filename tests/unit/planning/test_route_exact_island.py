@@ -10,13 +10,15 @@ d1 = |s − c|, d2 = |g − c|, θ the angle at c between s − c and g − c (g
 that angle; the tangent from s touches the circle acos(R/d1) away from the direction of s).
 T = L / F.
 
-The land mask is staircased: a cell is land when its centre is within R of c, so the coast the
-front sees lies within about one cell of the circle; the expected arrival-time error is of the
-order of a cell, h / F.
+The island is given as a polygon (the circle to 1024 vertices: T differs from L by 2e-7), so the
+front sees the coast itself, not a staircase of cells. The route is flown at F, so its arrival
+can only be later than T; the front's arrival at the goal is late too (the front that creeps
+round a smooth coast lags behind the exact one by a fraction of a cell, see docs/validation.md).
 """
 
 import numpy as np
 import pytest
+import shapely
 
 import oceanreach as orc
 
@@ -40,19 +42,18 @@ def tangent_arc_tangent(s, g):
 L_GOAL = tangent_arc_tangent(START, GOAL)  # 1.439151 (straight line 1.402284)
 L_SYM = tangent_arc_tangent(START, GOAL_SYM)  # 1.457541 (straight line 1.4)
 
-# Measured (merged normal steps, CFL 0.8, default preset, h = 0.01): arrival-time error T − L/F
-# = 3.82e-3 (0.38 cell) for GOAL and 4.41e-3 (0.44 cell) for GOAL_SYM — the staircase coast; tolerance
-# 1.5× (≈ 0.6–0.7 cell).
-MEASURED = {"goal": 3.82e-3, "sym": 4.41e-3}
+# Measured (default preset, h = 0.01), in cells of travel: the route's (flown) arrival − L/F
+# +0.101 (GOAL) and +0.587 (GOAL_SYM, on the ridge behind the island, where the route follows one
+# side); the front's arrival − L/F −0.057 and −0.095. Tolerances 1.5×.
+MEASURED = {"goal": 0.101, "sym": 0.587, "front_goal": 0.057, "front_sym": 0.095}
+DISC = shapely.Point(*CENTRE).buffer(R, quad_segs=256)
 
 
 @pytest.fixture(scope="module")
 def solved():
-    grid = orc.Grid(x=(0, 2), y=(0, 1), shape=SHAPE).with_land(
-        lambda X, Y: np.hypot(X - CENTRE[0], Y - CENTRE[1]) < R)
+    grid = orc.Grid(x=(0, 2), y=(0, 1), shape=SHAPE).with_land(DISC)
     routes = orc.plan_many(orc.flows.Uniform(), grid, start=tuple(START),
-                           goals=[tuple(GOAL), tuple(GOAL_SYM)], speed=F, settings="default",
-                           simulate=False)
+                           goals=[tuple(GOAL), tuple(GOAL_SYM)], speed=F, settings="default")
     return grid, routes
 
 
@@ -61,32 +62,40 @@ def test_arrival_time_is_tangent_arc_tangent_length(solved):
     # precondition of the formula: the island cuts the segment s–g
     u = (GOAL - START) / np.linalg.norm(GOAL - START)
     assert np.linalg.norm(CENTRE - (START + np.dot(CENTRE - START, u) * u)) < R
-    err, err_sym = r.arrival_time - L_GOAL / F, r_sym.arrival_time - L_SYM / F
-    print(f"island: T error {err:.3e} ({err * F / grid.dx:.2f} cells), "
-          f"symmetric goal {err_sym:.3e} ({err_sym * F / grid.dx:.2f} cells)")
-    assert abs(err) <= 1.5 * MEASURED["goal"]
-    assert abs(err_sym) <= 1.5 * MEASURED["sym"]
+    cells = F / grid.dx
+    late, late_sym = (r.arrival_time - L_GOAL / F) * cells, (r_sym.arrival_time - L_SYM / F) * cells
+    front = (r.info["front_arrival"] - L_GOAL / F) * cells
+    front_sym = (r_sym.info["front_arrival"] - L_SYM / F) * cells
+    print(f"island: route late by {late:.3f} cells (front {front:+.3f}), symmetric goal "
+          f"{late_sym:.3f} (front {front_sym:+.3f})")
+    # a flown route is never faster than the optimum (the polygon's vertices lie on the circle:
+    # its geodesic is at most 2e-7 shorter than L)
+    assert late >= -1e-4 and late_sym >= -1e-4
+    assert late <= 1.5 * MEASURED["goal"]
+    assert late_sym <= 1.5 * MEASURED["sym"]
+    assert abs(front) <= 1.5 * MEASURED["front_goal"]
+    assert abs(front_sym) <= 1.5 * MEASURED["front_sym"]
     # both far from the straight-line time 1.40, which the island forbids
-    assert r.arrival_time - np.linalg.norm(GOAL - START) / F > 3 * 1.5 * MEASURED["goal"]
+    assert r.arrival_time - np.linalg.norm(GOAL - START) / F > 3 * grid.dx
 
 
-def test_route_stays_off_the_island(solved):
-    """Every route point is at least R − 1 cell from the centre (the staircase coast lies within
-    h/√2 of the circle). Measured closest approach: R − 0.37 cell (GOAL) and R − 0.38 cell
-    (GOAL_SYM); the bound R − 0.75 cell is 2× that."""
+def test_route_never_crosses_the_island(solved):
+    """No stretch of the polyline enters the polygon (touching its boundary is allowed)."""
     grid, routes = solved
     for route in routes:
+        line = shapely.LineString(route.xy)
+        assert not shapely.relate_pattern(line, DISC, "T********")
         dist = np.hypot(route.x - CENTRE[0], route.y - CENTRE[1])
-        print(f"island: closest approach R {(dist.min() - R) / grid.dx:+.2f} cells")
-        assert dist.min() >= R - grid.dx
-        assert dist.min() >= R - 0.75 * grid.dx
+        print(f"island: closest approach R {(dist.min() - R) / grid.dx:+.3f} cells")
+        # the polygon's edges lie inside the circle by at most R (1 − cos(π/1024)) = 9e-7
+        assert dist.min() >= R - 1e-6
 
 
-def test_route_points_lie_in_water_cells(solved):
-    # the front lives in water cells only (the coast is their staircase), so must the route
+def test_route_points_lie_in_the_water(solved):
     grid, routes = solved
     for route in routes:
-        assert all(grid.is_water(x, y) for x, y in route.xy)
+        assert not grid.coast.on_land(route.x, route.y).any()
+        assert not shapely.contains_xy(DISC, route.x, route.y).any()
 
 
 def test_route_goes_round_the_short_side(solved):
@@ -100,6 +109,7 @@ def test_front_never_enters_land(solved):
     grid, (r, _) = solved
     res = r.info["reach"]
     assert grid.land.sum() > 1000  # 1256 land cells (π R² / h² ≈ 1257)
+    assert grid.geometry is DISC
     assert np.isnan(res.arrival[grid.land]).all()
     # while the water all around the island was reached
     ring = (~grid.land) & (np.hypot(*np.meshgrid(grid.xc - CENTRE[0], grid.yc - CENTRE[1])) < R + 3 * grid.dx)

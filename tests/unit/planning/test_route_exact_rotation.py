@@ -53,10 +53,12 @@ def exact_position(t):
     return CENTER + np.stack([c * rel[:, 0] - s * rel[:, 1], s * rel[:, 0] + c * rel[:, 1]], -1)
 
 
-# Measured (merged normal steps, CFL 0.8, default preset, N = 101, h ≈ 0.0198): max heading error
-# 7.8e-4 rad over the route but its first and last 5 points; max distance from the exact route
-# at the same times 0.023 cell; open-loop miss distance 2.75e-4. Tolerances 1.5× these.
-MEASURED = {"heading": 7.8e-4, "track_cells": 0.023, "miss": 2.75e-4}
+# Measured (CFL 0.8, default preset, N = 101, h ≈ 0.0198; the route flown at F, its heading at
+# each point the mean of the headings that hold the stretches on either side): max heading
+# error 4.7e-3 rad over the route but its first and last 5 points (the chords of stretches half
+# a cell long turn the backtracked points' scatter of 0.01 cell into that); max distance from the
+# exact route at the same times 0.011 cell; open-loop miss distance 1.05e-5. Tolerances 1.5×.
+MEASURED = {"heading": 4.7e-3, "track_cells": 0.011, "miss": 1.05e-5}
 
 
 @pytest.fixture(scope="module")

@@ -29,17 +29,18 @@ H_STAR = (GOAL - START - V * T_STAR) / (F * T_STAR)  # unit vector
 THETA_STAR = np.arctan2(H_STAR[1], H_STAR[0])
 GROUND = V + F * H_STAR
 
-# Measured (merged normal steps, CFL 0.8, N = 101), per preset:
+# Measured (CFL 0.8, N = 101), per preset:
 #   heading: max |heading − θ*| over the route points but the first and last 5 (rad);
 #   offset:  max distance of the route points from the segment s–g (cells);
-#   track:   max |x_route(t) − x_exact(t)| (cells; includes the arrival-time error: the route
-#            reaches g at the computed, not the exact, arrival time);
-#   miss:    open-loop miss distance of the heading schedule (length units).
-# Tolerances 1.5× these (measured at the commit that starts the front from characteristics).
+#   track:   max |x_route(t) − x_exact(t)| (cells: the route is flown at F, so its timetable
+#            is the exact one along its own polyline);
+#   miss:    open-loop miss distance of the heading schedule (length units);
+#   late:    the route's (flown) arrival time minus T* (a flown route cannot be earlier).
+# Tolerances 1.5× these (measured at the commit that flies the routes).
 MEASURED = {
-    "fast": {"heading": 1.18e-2, "offset": 0.104, "track": 0.790, "miss": 7.81e-3},
-    "default": {"heading": 2.02e-3, "offset": 0.005, "track": 0.033, "miss": 3.25e-4},
-    "accurate": {"heading": 1.44e-3, "offset": 0.008, "track": 0.023, "miss": 8.56e-5},
+    "fast": {"heading": 1.48e-2, "offset": 0.104, "track": 0.104, "miss": 2.89e-5, "late": 4.99e-6},
+    "default": {"heading": 2.85e-3, "offset": 0.006, "track": 0.006, "miss": 4.31e-6, "late": 4.12e-8},
+    "accurate": {"heading": 1.47e-3, "offset": 0.008, "track": 0.008, "miss": 3.02e-6, "late": 6.35e-8},
 }
 
 
@@ -58,9 +59,17 @@ def test_route_runs_from_start_at_t0_to_goal_at_arrival(route):
     assert (np.diff(r.t) > 0).all()
     np.testing.assert_array_equal(r.xy[0], START)
     np.testing.assert_array_equal(r.xy[-1], GOAL)
-    assert r.arrival_time == r.info["reach"].goal_times[0]
+    assert r.info["front_arrival"] == r.info["reach"].goal_times[0]
     assert r.duration == r.arrival_time
     assert r.unique
+
+
+def test_the_flown_arrival_is_no_earlier_than_the_optimum_and_close_to_it(route):
+    preset, _grid, r = route
+    late = r.arrival_time - T_STAR
+    print(f"[{preset}] flown arrival − T* = {late:.3e}")
+    assert late >= -1e-12
+    assert late <= 1.5 * MEASURED[preset]["late"]
 
 
 def test_heading_is_constant_and_optimal(route):
@@ -101,8 +110,8 @@ def test_open_loop_miss_distance_is_small(route):
 def test_a_goal_inside_the_start_front(cells):
     """A goal closer to the start than the exact start front's radius (a few cells) is reached
     on the start front's rays: the exact arrival time and the straight route. Measured (in cells,
-    times as distances at F + |V|): arrival error 1.5e-5 at half a cell, 3e-7 at 2 and 5;
-    route off the exact segment by at most 2.3e-4; miss distance at most 1.4e-5."""
+    times as distances at F + |V|): arrival error 3.6e-11 at half a cell, 2.4e-9 at 2 and 5;
+    route off the exact segment by at most 2.8e-5; miss distance at most 4.4e-5."""
     grid = orc.Grid(x=(0, 1), y=(0, 1), shape=(N, N))
     h = 1.0 / N
     goal = START + cells * h * np.array([0.6, 0.8])
@@ -116,4 +125,4 @@ def test_a_goal_inside_the_start_front(cells):
     heading = (goal - START - V * t_star) / (F * t_star)
     exact = START + (V + F * heading) * (route.t - route.t0)[:, None]
     assert np.max(np.hypot(*(route.xy - exact).T)) < 4e-4 * h
-    assert route.miss_distance < 3e-5 * h
+    assert route.miss_distance < 6.5e-5 * h

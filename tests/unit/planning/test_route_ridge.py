@@ -9,18 +9,20 @@ return one of the two routes, whole on one side, and say that it is not unique.
 
 import numpy as np
 import pytest
+import shapely
 
 import oceanreach as orc
 
 R, C = 0.2, np.array([1.0, 0.5])
 START = (0.5, 0.5)
-GRID = orc.Grid(x=(0, 2), y=(0, 1), shape=(200, 100)).with_land(
-    lambda X, Y: np.hypot(X - C[0], Y - C[1]) < R)
+DISC = shapely.Point(*C).buffer(R, quad_segs=256)  # the circle to 1024 vertices
+GRID = orc.Grid(x=(0, 2), y=(0, 1), shape=(200, 100)).with_land(DISC)
 D = 0.5
 L = 2 * np.sqrt(D**2 - R**2) + R * (np.pi - 2 * np.arccos(R / D))  # 1.081122
-# Measured (default preset, h = 0.01): arrival time − L/F = 1.13e-2 (1.1 cells: the staircase
-# coast, a cell-centred disc, is longer to go round than the circle); tolerance 1.5×.
-MEASURED_T_ERR = 1.13e-2
+# Measured (default preset, h = 0.01): the route's (flown) arrival time − L/F = 9.25e-3 (0.9
+# cell: on the ridge the gradient the route follows at the start of the backtracking is
+# one-sided); tolerance 1.5×. A flown route can never be earlier than L/F.
+MEASURED_T_ERR = 9.25e-3
 
 
 @pytest.fixture(scope="module")
@@ -35,8 +37,8 @@ def test_goal_on_the_ridge_is_flagged_and_routed_round_one_side(routes):
     assert not r.unique
     y = r.xy[:, 1]
     assert (y <= 0.5 + 1e-12).all() or (y >= 0.5 - 1e-12).all()
-    assert abs(r.arrival_time - L) <= 1.5 * MEASURED_T_ERR
-    assert all(GRID.is_water(x, yy) for x, yy in r.xy)
+    assert -1e-6 <= r.arrival_time - L <= 1.5 * MEASURED_T_ERR
+    assert not shapely.relate_pattern(shapely.LineString(r.xy), DISC, "T********")
 
 
 def test_near_the_ridge_the_route_takes_the_goal_s_side(routes):
