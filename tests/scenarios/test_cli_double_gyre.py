@@ -49,7 +49,7 @@ def test_netcdf_arrival_time_and_fronts(run):
     assert T.dims == ("y", "x") and T.shape == (41, 81) and ds["arrival_time"].attrs["units"]
     assert ds["front_geometry"].attrs["geometry_type"] == "line"
     summary = json.loads((out / "summary.json").read_text())
-    arrival = summary["vehicles"][0]["arrival_time"]
+    arrival = summary["vehicles"][0]["front_arrival_time"]
     fronts = read_fronts(ds)
     assert len(fronts) == 6 and fronts[-1]["t"] == pytest.approx(arrival)
     x, y = ds["x"].values, ds["y"].values

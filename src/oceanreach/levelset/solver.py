@@ -225,10 +225,13 @@ def reach(
     packed = ObstacleCells(obstacles, grid, margin)
     swept_mask = np.zeros(water.shape, dtype=bool)
 
+    speeds = [0.0]  # the largest current bound of any step (for the backtracking's step)
+
     def time_step(t):
         # the CFL step with F + |V| (Eq. A.2's advection), √2 F (a full step of normal
         # motion across a diagonal) and the obstacles' speeds, never past t_max
         vmax = sampler.speed_bound(t, t + h / F)
+        speeds[0] = max(speeds[0], vmax)
         # inside obstacles the front moves at their own speed only (Eq. 11)
         vobs = packed.max_speed(t, t + h / F) if packed else 0.0
         dt = settings.cfl * h / max(F + vmax, np.sqrt(2.0) * F, vobs)
@@ -339,6 +342,7 @@ def reach(
             "stop": stop_reason,
             "corners": corners.count, "corners_reached": int(np.isfinite(c_reached).sum()),
             "dt_last": float(dt),
+            "speed_bound": float(speeds[0]),
         },
     )
     missing = [k for k, v in enumerate(goal_time) if not np.isfinite(v)]

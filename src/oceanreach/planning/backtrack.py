@@ -278,9 +278,12 @@ class _Corners:
             P = self.xy[k] + 1e-3 * self.reach * self.out[k]
             if not clear_one(P[0], P[1], p[0], p[1], *coast):
                 continue
-            u, v = flow.velocity_at(P[0], P[1], self.t[k])
-            leg = _leg(p - P, u, v, speed)
-            if self.t[k] + leg <= t + tol:
+            # the leg at constant heading in the current at its middle (as it will be flown),
+            # and holdable there and at both ends (no jump across a shear the leg cannot keep)
+            legs = [_leg(p - P, *flow.velocity_at(q[0], q[1], self.t[k]), speed)
+                    for q in (P, 0.5 * (P + p), p)]
+            leg = legs[1]
+            if np.isfinite(max(legs)) and self.t[k] + leg <= t + tol:
                 d = float(np.hypot(*(p - P)))
                 if best is None or d < best[3]:
                     best = (k, P, leg, d)
@@ -298,6 +301,37 @@ def _leg(d, u, v, speed):
         return np.inf
     s = du + np.sqrt(disc)
     return L / s if s > 0.0 else np.inf
+
+
+def _flyable(p, q, t, h, vel, speed) -> bool:
+    """Whether the chord p → q (backward in time from ``t``, over about ``h``) can be held at
+    ``speed`` through the current at its middle (see :mod:`oceanreach.planning.fly`)."""
+    d = p - q
+    L = float(np.hypot(*d))
+    if L == 0.0:
+        return True
+    u, v = vel(0.5 * (p + q), t - 0.5 * h)
+    du = (d[0] * u + d[1] * v) / L
+    disc = speed * speed - (u * u + v * v) + du * du
+    return disc >= 0.0 and du + np.sqrt(disc) > 0.0
+
+
+def _reachable_join(front: np.ndarray, ps: list, vel, t: float, speed: float, tries: int = 12):
+    """``(k, r)``: the first of the backtracked points from the start front on (``ps[-1 - k]``)
+    that a straight leg from some point ``r`` of the front (its vertices) reaches at constant
+    heading, in the current at the leg's middle, and the quickest such ``r``; (0, nearest
+    vertex) when none of the first ``tries`` is."""
+    for k in range(min(tries, len(ps) - 1)):
+        b = ps[-1 - k]
+        best, where = np.inf, None
+        for r in front:
+            leg = _leg(b - r, *vel(0.5 * (r + b), t), speed)
+            if leg < best:
+                best, where = leg, r
+        if where is not None:
+            return k, where
+    b = ps[-1]
+    return 0, front[int(np.argmin(np.hypot(*(front - b).T)))]
 
 
 def _chord_cells(p0, p1, geom) -> np.ndarray:
@@ -345,7 +379,9 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
     if levels:
         field = _Levels(grid, result.history)
     t_disc = disc.t0 + disc.tau
-    vmax = flow.max_speed(result.t0, arrival_time) or 0.0
+    vmax = flow.max_speed(result.t0, arrival_time)
+    if vmax is None:  # no declared bound: the one the solve's steps used
+        vmax = result.stats.get("speed_bound", 0.0)
     if not levels and arrival_time > t_disc:
         # the causal field and its gradients, once per solve and speed bound
         key = ("causal", F + vmax)
@@ -371,18 +407,18 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
             return fallback
         return np.array([ax, ay]) / n
 
-    def done(xy, unique=True):
-        t, heading = fly(xy, result.t0, F, flow, name=name)
+    def done(xy, unique=True, durations=None):
+        t, heading = fly(xy, result.t0, F, flow, name=name, durations=durations)
         return Route(t=t, xy=xy, heading=heading, speed=F, start=tuple(result.start),
                      goal=tuple(goal), t0=result.t0, arrival_time=float(t[-1]), unique=unique,
                      name=name, info={"front_arrival": float(arrival_time)})
 
     if arrival_time <= t_disc:
         # a goal the exact start front already holds: the ray that reaches it
-        _, xy, _ = disc.track_until(goal, float(arrival_time))
+        ray_t, xy, _ = disc.track_until(goal, float(arrival_time))
         if keep_out is not None:
             xy = kept_out(xy, keep_out, 1, len(xy) - 1)
-        return done(xy)
+        return done(xy, durations=np.diff(ray_t))
     first, unique = _ridge_branch(result, field, goal, float(arrival_time))
     p = np.array(goal, dtype=float)
     t = float(arrival_time)
@@ -393,6 +429,7 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
     corners = None if levels else _Corners(result, 2.0 * cell)
     tol = 0.25 * cell / F  # a corner explains a point this much later than the route's time
     ts, ps = [t], [p.copy()]
+    steps = []  # the integrated duration of the step that gave each point after the first
     forced = first
     while t > t_disc + 1e-9 * step:
         h = min(step, t - t_disc)  # the last step lands on the start front's time
@@ -407,28 +444,32 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
         k3 = rhs(p + 0.5 * h * k2, t - 0.5 * h)
         k4 = rhs(p + h * k3, t - h)
         q = p + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
-        if levels:
-            # project onto the zero level of φ(·, t − h) (Appendix A.2), by a fifth of the step
-            # at most: the route keeps to the field without a stretch faster than the vehicle
-            t -= h
-            phi, ax, ay = field(q[0], q[1], t)
-            g2 = ax * ax + ay * ay
-            if np.isfinite(phi) and g2 > 0:
-                move = phi * np.array([ax, ay]) / g2
-                size = float(np.hypot(*move))
-                cap = 0.2 * float(np.hypot(*(q - p)))
-                q = q - (move if size <= cap else move * (cap / size))
+        plain = q.copy()  # the integrated motion, before any correction
+        t_before = t
         if result.obstacles:
             q = _out_of_obstacles(result.obstacles, q, t, 0.5 * cell)
         if keep_out is not None:
             q = np.asarray(keep_out(q), dtype=float)
         q = _clip(p, q, coast_args, geom)
-        if not levels:
-            # the route's time at its new point is the front's there (a step that the coast cut
-            # short has used less of it), but at least a tenth of a step earlier
+        if not _flyable(p, q, t_before, h, vel, F):
+            # a correction that the vehicle could not follow (in a current far stronger than
+            # it, the ground directions it can hold are a narrow cone): the motion as integrated
+            q = _clip(p, plain, coast_args, geom)
+        steps.append(h if np.array_equal(q, plain) else np.nan)
+        # the route's time at its new point is the front's there (a step that the coast cut
+        # short has used less of it), but at least a tenth of a step earlier and at most one
+        # and a half (where the field is coarse against a strong current): on the arrival
+        # time field its value there; on the kept level sets, the time the front reaches the
+        # point from the level set a step earlier, φ / (F |∇φ| + V·∇φ)
+        if levels:
+            phi, ax, ay = field(q[0], q[1], t - h)
+            u, v = vel(q, t - h)
+            rate = F * np.hypot(ax, ay) + u * ax + v * ay
+            Tq = t - h + phi / rate if np.isfinite(phi) and rate > 0 else np.nan
+        else:
             Tq = field(q[0], q[1], t)[0]
-            t = min(float(Tq), t - 0.1 * h) if np.isfinite(Tq) else t - h
-            t = max(t, t_disc)
+        t = min(float(Tq), t - 0.1 * h) if np.isfinite(Tq) else t - h
+        t = max(t, t_disc)
         p = q
         ts.append(t)
         ps.append(p.copy())
@@ -442,6 +483,7 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
             for m in range(1, n_pts + 1):
                 ts.append(t - leg * m / n_pts)
                 ps.append(p + d * m / n_pts)
+                steps.append(np.nan)
             t -= leg
             p = ps[-1].copy()
         n_prev = normal(p, t, n_prev)
@@ -454,9 +496,35 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
             f"{t_disc:g} {gap / cell:.1f} cells away from that front (at ({ps[-1][0]:g}, "
             f"{ps[-1][1]:g})); the arrival-time field cannot be followed there (a passage "
             "narrower than the grid resolves?): refine the grid")
-    _, ray_xy, _ = disc.track(ps[-1])
-    ray_xy = ray_xy[:-1]
+    b = ps[-1]
+    if signed_distance(disc.polygon, b[None])[0] <= 0.0:
+        # the point lies inside the start front: the ray that reaches it, cut there
+        ray_t, ray_xy, _ = disc.track_until(b, float(disc.arrival(b[:1], b[1:])[0]))
+        join = [ray_t[-1] - ray_t[-2]]
+        ray_t, ray_xy = ray_t[:-1], ray_xy[:-1]
+    else:
+        # outside it (the front lies there to the solve's accuracy, never more than MAX_GAP
+        # cells off): from the ray ending nearest it, on along its normal as the front moves
+        # there, at F + V·n; where the front cannot move that way (a current stronger than the
+        # vehicle, the point on the front's upstream side), by the quickest straight leg from
+        # the front to the first backtracked point the vehicle can reach in a straight line
+        ray_t, ray_xy, _ = disc.track(b)
+        d = b - ray_xy[-1]
+        gap = float(np.hypot(*d))
+        u, v = vel(ray_xy[-1], t_disc)
+        rate = F + (d[0] * u + d[1] * v) / gap if gap > 0 else F
+        if gap <= 1e-9 * cell:
+            join = [t_disc - ray_t[-2]]
+            ray_t, ray_xy = ray_t[:-1], ray_xy[:-1]
+        elif rate > 0:
+            join = [gap / rate]
+        else:
+            k, r = _reachable_join(disc.polygon, ps, vel, t_disc, F)
+            ray_t, ray_xy, _ = disc.track(r)
+            ps, steps = ps[:len(ps) - k], steps[:len(steps) - k]
+            join = [np.nan]
     if keep_out is not None:  # the start itself stays where it is
         ray_xy = kept_out(ray_xy, keep_out, 1, len(ray_xy))
     xy = np.concatenate([ray_xy, np.array(ps[::-1])])
-    return done(xy, unique)
+    durations = np.concatenate([np.diff(ray_t), join, steps[::-1]])
+    return done(xy, unique, durations)

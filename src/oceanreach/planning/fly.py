@@ -7,8 +7,14 @@ its speed through the water F. On a stretch ``a → b`` in the current V the gro
     s = d̂·V + √(F² − |V|² + (d̂·V)²),        heading ĥ = (s d̂ − V) / F,
 
 and the stretch takes ``|b − a| / s``, the current taken at the stretch's middle (the middle in
-time found by one fixed-point step: second order in the stretch's length). A stretch with no
-positive ground speed cannot be flown: the route is wrong, and it is an error to return it.
+time found by one fixed-point step: second order in the stretch's length).
+
+In a current stronger than the vehicle the directions it can hold over ground are a cone, and an
+optimal route runs along its edge (the heading square to the current), where round-off alone can
+put a stretch just outside. Such a stretch is flown with the heading square to it, at the speed
+through the water it needs, ``|V_⊥|``, up to ``TOLERANCE`` × F: the route then implies that speed
+(reported as the largest implied speed ratio). Beyond that the route cannot be flown: it is
+wrong, and it is an error to return it.
 """
 
 from __future__ import annotations
@@ -17,7 +23,11 @@ import numpy as np
 
 from oceanreach.errors import BacktrackFailure
 
-__all__ = ["fly", "implied_speed_ratio"]
+__all__ = ["TOLERANCE", "fly", "implied_speed_ratio"]
+
+#: the largest speed through the water, as a multiple of the vehicle's, that a stretch at the edge
+#: of the directions it can hold may need (the bound the routes are checked against)
+TOLERANCE = 1.05
 
 
 def _ground(d, u, v, speed):
@@ -25,16 +35,24 @@ def _ground(d, u, v, speed):
     du = d[0] * u + d[1] * v
     disc = speed * speed - (u * u + v * v) + du * du
     if disc < 0.0:
-        return np.nan, np.nan
+        if disc < (1.0 - TOLERANCE * TOLERANCE) * speed * speed:
+            return np.nan, np.nan
+        disc = 0.0  # square to the stretch, |V_⊥| through the water (at most TOLERANCE F)
     s = du + np.sqrt(disc)
     if s <= 0.0:
         return np.nan, np.nan
     return s, np.arctan2(s * d[1] - v, s * d[0] - u)
 
 
-def fly(xy: np.ndarray, t_start: float, speed, flow, *, name: str = "route"):
+def fly(xy: np.ndarray, t_start: float, speed, flow, *, name: str = "route", durations=None):
     """Times (n,) and headings (n,) of a vehicle flying the polyline ``xy`` (n, 2) from
     ``t_start`` at ``speed`` through the water (a number, or an array (n - 1,) per stretch).
+
+    ``durations`` (n - 1,), optional: for stretches that were integrated (a characteristic
+    followed at full speed with the heading turning along it: the start front's rays, the
+    backtracking's own steps), how long that took, NaN for the others. Such a stretch whose chord
+    cannot be held (in a strongly sheared current the chord of a curved track can leave the cone
+    of directions the vehicle can hold) is flown as integrated, in that time.
 
     Each stretch is flown at the heading that holds it, which is the heading at its middle
     time; the schedule at the points (``Route.heading``, interpolated linearly in time) is the
@@ -68,11 +86,18 @@ def fly(xy: np.ndarray, t_start: float, speed, flow, *, name: str = "route"):
         if np.isfinite(s):  # the current at the middle, at the middle time
             u, v = flow.velocity_at(mid[0], mid[1], t[k] + 0.5 * L / s)
             s, h = _ground(d, u, v, F)
+        if not np.isfinite(s) and durations is not None and np.isfinite(durations[k]) \
+                and durations[k] > 0:
+            dur = float(durations[k])
+            u, v = flow.velocity_at(mid[0], mid[1], t[k] + 0.5 * dur)
+            t[k + 1] = t[k] + dur
+            heading[k] = np.arctan2((b[1] - a[1]) / dur - v, (b[0] - a[0]) / dur - u)
+            continue
         if not np.isfinite(s):
             raise BacktrackFailure(
                 f"route {name!r}: the stretch from ({a[0]:g}, {a[1]:g}) to ({b[0]:g}, {b[1]:g}) "
-                f"at t = {t[k]:g} cannot be flown at speed {F:g}: the current there ({u:g}, "
-                f"{v:g}) is stronger along it")
+                f"at t = {t[k]:g} cannot be flown at speed {F:g}: across it the current there "
+                f"({u:g}, {v:g}) is stronger than {TOLERANCE:g} × the vehicle")
         t[k + 1] = t[k] + L / s
         heading[k] = h
     c, sn = np.cos(heading), np.sin(heading)

@@ -33,7 +33,10 @@ class Route:
     t0 : float
         Release time.
     arrival_time : float
-        Time the front reached the goal (the optimal arrival time).
+        Time the vehicle reaches the goal flying the route at its speed (the route's own; at
+        least the optimal arrival time). ``info["front_arrival"]``, when the route was
+        backtracked from a solve, is the time the front reached the goal: the two agree to the
+        solve's accuracy.
     miss_distance : float
         Distance from the goal at ``arrival_time`` of the vehicle simulated open-loop with this
         heading schedule in the flow (Eq. 1); NaN when not simulated.
@@ -112,6 +115,8 @@ class Route:
             **({"min_speed": float(np.min(self.speeds))} if self.speeds is not None else {}),
             "t0": float(self.t0),
             "arrival_time": float(self.arrival_time),
+            **({"front_arrival_time": float(self.info["front_arrival"])}
+               if "front_arrival" in self.info else {}),
             "duration": self.duration,
             "length": self.length,
             "miss_distance": float(self.miss_distance),

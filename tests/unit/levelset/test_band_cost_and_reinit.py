@@ -5,6 +5,7 @@ import numpy as np
 import oceanreach as orc
 from oceanreach.levelset import band
 from oceanreach.levelset.kernels import GHOST, LAND_VALUE
+from oceanreach.levelset.walls import blocked_sums, reach_codes
 
 
 def test_active_cells_do_not_grow_with_the_grid():
@@ -48,7 +49,11 @@ def test_reinitialisation_gives_the_signed_distance_and_keeps_the_front():
     buffers, water, spans, r, h = _circle_buffers(n, R, width)
     before = buffers[0, GHOST:-GHOST, GHOST:-GHOST].copy()
     dist = np.full(water.shape, np.inf)
-    spans2, inband = band.reinitialise(buffers, 0, water, spans, dist, h, h, width)
+    coast = orc.Grid(x=(0, 1), y=(0, 1), shape=(n, n)).coast
+    hidden = np.zeros(water.shape, dtype=bool)
+    spans2, inband = band.reinitialise(buffers, 0, water, spans, dist, h, h, width,
+                                       reach_codes(coast), blocked_sums(coast), hidden)
+    assert not hidden.any()
     assert np.isinf(dist).all()  # scratch restored
     assert int(np.sum(spans2[:, 2] - spans2[:, 1])) == int(inband.sum())
     new = buffers[0, GHOST:-GHOST, GHOST:-GHOST]
