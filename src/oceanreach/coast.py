@@ -222,8 +222,8 @@ def _orient(ax, ay, bx, by, cx, cy):  # pragma: no cover - compiled
 def _crosses(ax, ay, bx, by, e):  # pragma: no cover - compiled
     """Whether segment a → b crosses edge e: the edge's ends on opposite sides of the segment's
     line (an end on the line counts as on its right, so that a chain of edges through a point of
-    the segment is crossed once) and a, b strictly on opposite sides of the edge's line, or b on
-    it (a point on the coast is on land)."""
+    the segment is crossed once) and a, b strictly on opposite sides of the edge's line (a
+    segment that only touches the coast does not cross it: the coast itself is water's edge)."""
     px, py, qx, qy = e[0], e[1], e[2], e[3]
     s1 = _orient(ax, ay, bx, by, px, py) > 0.0
     s2 = _orient(ax, ay, bx, by, qx, qy) > 0.0
@@ -231,7 +231,18 @@ def _crosses(ax, ay, bx, by, e):  # pragma: no cover - compiled
         return False
     o3 = _orient(px, py, qx, qy, ax, ay)
     o4 = _orient(px, py, qx, qy, bx, by)
-    return (o3 > 0.0 and o4 <= 0.0) or (o3 < 0.0 and o4 >= 0.0)
+    return (o3 > 0.0 and o4 < 0.0) or (o3 < 0.0 and o4 > 0.0)
+
+
+@nb.njit(cache=True, inline="always")
+def _on_edge(x, y, e):  # pragma: no cover - compiled
+    # whether the point lies on the edge (to round-off of its coordinates)
+    px, py, qx, qy = e[0], e[1], e[2], e[3]
+    scale = max(abs(qx - px), abs(qy - py))
+    if abs(_orient(px, py, qx, qy, x, y)) > 1e-12 * scale * scale:
+        return False
+    return min(px, qx) - 1e-12 * scale <= x <= max(px, qx) + 1e-12 * scale and \
+        min(py, qy) - 1e-12 * scale <= y <= max(py, qy) + 1e-12 * scale
 
 
 @nb.njit(cache=True)
@@ -247,7 +258,8 @@ def _hits_in_cell(ax, ay, bx, by, cell, edges, ptr, idx):  # pragma: no cover - 
 @nb.njit(cache=True)
 def on_land_one(px, py, edges, ptr, idx, land, geom):  # pragma: no cover - compiled
     """Whether a point is on land (or outside the domain): the side of its cell's centre, flipped
-    by every edge the segment from the centre to the point crosses."""
+    by every edge the segment from the centre to the point crosses. A point on the coast itself
+    is in the water (a route may touch the coast, at a headland's tip or sliding along it)."""
     x0, y0, dx, dy = geom[0], geom[1], geom[2], geom[3]
     nx, ny = int(geom[4]), int(geom[5])
     fi = (px - x0) / dx
@@ -259,9 +271,13 @@ def on_land_one(px, py, edges, ptr, idx, land, geom):  # pragma: no cover - comp
     cx = x0 + (i + 0.5) * dx
     cy = y0 + (j + 0.5) * dy
     inside = land[j, i]
-    if ptr[j * nx + i] == ptr[j * nx + i + 1]:
+    c = j * nx + i
+    if ptr[c] == ptr[c + 1]:
         return inside
-    if _hits_in_cell(cx, cy, px, py, j * nx + i, edges, ptr, idx) % 2 == 1:
+    for q in range(ptr[c], ptr[c + 1]):
+        if _on_edge(px, py, edges[idx[q]]):
+            return False
+    if _hits_in_cell(cx, cy, px, py, c, edges, ptr, idx) % 2 == 1:
         inside = not inside
     return inside
 

@@ -192,24 +192,29 @@ class Grid:
         return j, i
 
     def dry(self, x, y) -> np.ndarray:
-        """For arrays of points: True where a point is in a land cell or outside the domain."""
+        """For arrays of points: True where a point is on land or outside the domain."""
         x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
         if x.shape != y.shape:
             x, y = np.broadcast_arrays(x, y)
         out = np.empty(x.shape, dtype=bool)
-        land = self.land if self.land is not None else _NO_LAND
+        if self.has_land:
+            # (the domain's upper edges are outside, as in the cells' half-open ranges)
+            with np.errstate(invalid="ignore"):
+                out[...] = self.coast.on_land(x, y) | ~(x < self.x[1]) | ~(y < self.y[1])
+            return out
         _dry(np.ascontiguousarray(x).reshape(-1), np.ascontiguousarray(y).reshape(-1),
              float(self.x[0]), float(self.y[0]), float(self.dx), float(self.dy), self.nx, self.ny,
-             land, self.land is not None, out.reshape(-1))
+             _NO_LAND, False, out.reshape(-1))
         return out
 
     def is_water(self, x: float, y: float) -> bool:
-        """True when the point is in the domain and its cell is water."""
+        """True when the point is in the domain and in the water (by the coast itself: on the
+        coast counts as water)."""
         if not self.contains(x, y):
             return False
-        if self.land is None:
+        if not self.has_land:
             return True
-        return not bool(self.land[self.cell_of(x, y)])
+        return not bool(self.coast.on_land(x, y))
 
     def check_point(self, name: str, point: tuple[float, float]) -> tuple[float, float]:
         """Validate a start or goal point; raise :class:`InvalidInput` naming ``name``."""

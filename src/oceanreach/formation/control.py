@@ -150,7 +150,9 @@ def _subgrid(grid: Grid, centre, radius: float) -> Grid:
     i0, j0 = max(i0, 0), max(j0, 0)
     i1, j1 = min(max(i1, i0 + 8), grid.nx), min(max(j1, j0 + 8), grid.ny)
     i0, j0 = max(min(i0, i1 - 8), 0), max(min(j0, j1 - 8), 0)
-    land = None if grid.land is None else grid.land[j0:j1, i0:i1]
+    # the coast itself when the grid has one (its polygons, clipped to the box by the grid)
+    land = grid.geometry if grid.geometry is not None else \
+        (None if grid.land is None else grid.land[j0:j1, i0:i1])
     return Grid(x=(grid.x[0] + i0 * grid.dx, grid.x[0] + i1 * grid.dx),
                 y=(grid.y[0] + j0 * grid.dy, grid.y[0] + j1 * grid.dy), shape=(i1 - i0, j1 - j0),
                 land=land)
@@ -236,7 +238,8 @@ class _Front:
                 xy = kept_out(xy, self.keep_out, 1, len(xy) - 1)
             return Route(t=t, xy=xy, heading=heading, speed=self.disc.speed, start=tuple(xy[0]),
                          goal=tuple(map(float, z)), t0=self.t0, arrival_time=self.t1, name=name)
-        return backtrack(self.result, tuple(map(float, z)), self.t1, name=name, keep_out=self.keep_out)
+        return backtrack(self.result, tuple(map(float, z)), self.t1, name=name, keep_out=self.keep_out,
+                         arrive_at=self.t1)
 
 
 class _Fronts:

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numba as nb
 import numpy as np
 
+from oceanreach.coast import clear_one, first_crossing, on_land_one
 from oceanreach.errors import FlowError
 from oceanreach.flows.base import Flow
 from oceanreach.grid import Grid
@@ -61,6 +62,22 @@ class StartFront:
         return self.xs[-1]
 
     @property
+    def stopped(self) -> np.ndarray:
+        """(M,) rays that reached the coast and stopped there."""
+        return np.all(self.xs[-1] == self.xs[-2], axis=1)
+
+    def _pair(self, k: int, wk: float) -> tuple[int, int, float]:
+        # the rays (k, k + 1) a point of the front's edge k at fraction wk lies between, and
+        # the weight of the second; a ray stopped at the coast is not mixed with a free one
+        # (their mean could cut the coast's corner): the free one alone
+        M = self.xs.shape[1]
+        k1 = (k + 1) % M
+        st = self.stopped
+        if st[k] != st[k1]:
+            wk = 0.0 if st[k1] else 1.0
+        return k, k1, wk
+
+    @property
     def centre(self) -> tuple[float, float]:
         c = self.polygon.mean(axis=0)
         return float(c[0]), float(c[1])
@@ -88,10 +105,8 @@ class StartFront:
         j = int(np.clip(np.searchsorted(tn, t, side="left"), 1, tn.size - 1))
         f = (t - tn[j - 1]) / (tn[j] - tn[j - 1])
         poly = (1.0 - f) * self.xs[j - 1] + f * self.xs[j]
-        M = poly.shape[0]
         k, wk = nearest_edges(poly, np.asarray(point, dtype=float).reshape(1, 2))
-        k, wk = int(k[0]), float(wk[0])
-        k1 = (k + 1) % M
+        k, k1, wk = self._pair(int(k[0]), float(wk[0]))
         xy = (1 - wk) * self.xs[:j, k] + wk * self.xs[:j, k1]
         xy[0] = self.start
         p = (1 - wk) * self.ps[:j + 1, k] + wk * self.ps[:j + 1, k1]
@@ -112,8 +127,7 @@ class StartFront:
         ee = np.einsum("ij,ij->i", e, e)  # zero for rays stopped together at a coast
         w = np.clip(np.einsum("ij,ij->i", np.asarray(point) - a, e) / np.where(ee > 0, ee, 1.0), 0, 1)
         k = int(np.argmin(np.hypot(*(a + w[:, None] * e - np.asarray(point)).T)))
-        wk = w[k]
-        k1 = (k + 1) % M
+        k, k1, wk = self._pair(k, float(w[k]))
         xy = (1 - wk) * self.xs[:, k] + wk * self.xs[:, k1]
         xy[0] = self.start  # exactly, not up to the interpolation's round-off
         p = (1 - wk) * self.ps[:, k] + wk * self.ps[:, k1]
@@ -178,24 +192,6 @@ def _characteristics(u, v, dry, mask_nan, one_sided, p, speed, delta, dx_out, dp
     return -1, -1, -1
 
 
-@nb.njit(cache=True)
-def _near_land(pts, margin, xc, yc, dx, dy, land):  # pragma: no cover - compiled
-    # whether a point lies closer than ``margin`` to the centre of a land cell
-    x0, y0 = xc[0], yc[0]
-    ny, nx = land.shape
-    for k in range(pts.shape[0]):
-        px, py = pts[k, 0], pts[k, 1]
-        i0 = max(int(np.floor((px - margin - x0) / dx)), 0)
-        i1 = min(int(np.ceil((px + margin - x0) / dx)) + 1, nx)
-        j0 = max(int(np.floor((py - margin - y0) / dy)), 0)
-        j1 = min(int(np.ceil((py + margin - y0) / dy)) + 1, ny)
-        for j in range(j0, j1):
-            for i in range(i0, i1):
-                if land[j, i] and np.hypot(px - xc[i], py - yc[j]) < margin:
-                    return True
-    return False
-
-
 class _Characteristics:
     """The rays' right-hand side in ``flow`` on ``grid``: the current at each ray's point and
     its four neighbours at ±delta in one call of the flow. A current missing on land (NaN in
@@ -242,6 +238,8 @@ def _rays(flow, start, t0, tau, speed, M, n, delta, grid, abort=None):
     rhs = _Characteristics(flow, grid, M, delta)
 
     t = t0
+    coast = grid.coast if grid.has_land else None
+    stopped = np.zeros(M, dtype=np.bool_)
     for j in range(n):
         a1, b1 = rhs(x, p, t, speed)
         a2, b2 = rhs(x + 0.5 * h * a1, p + 0.5 * h * b1, t + 0.5 * h, speed)
@@ -250,12 +248,49 @@ def _rays(flow, start, t0, tau, speed, M, n, delta, grid, abort=None):
         x_new = x + h / 6 * (a1 + 2 * a2 + 2 * a3 + a4)
         p_new = p + h / 6 * (b1 + 2 * b2 + 2 * b3 + b4)
         p_new = p_new / np.hypot(p_new[:, 0], p_new[:, 1])[:, None]
+        if coast is not None:
+            # a ray that reaches the coast stops there (just short of it)
+            _stop_at_coast(x, x_new, p, p_new, stopped, coast.edges, coast.ptr, coast.idx,
+                           coast.land, grid._geom)
         x, p = x_new, p_new
         t += h
         xs[j + 1], ps[j + 1] = x, p
         if abort is not None and abort(x, t0 + h * (j + 1)):
             return None
     return t0 + h * np.arange(n + 1), xs, ps
+
+
+@nb.njit(cache=True)
+def _stop_at_coast(x, x_new, p, p_new, stopped, edges, ptr, idx, land, geom):  # pragma: no cover
+    # rays whose step crosses the coast end just before it and stay there (with their heading)
+    nx = int(geom[4])
+    ny = int(geom[5])
+    cells = np.empty(64, dtype=np.int64)
+    for k in range(x.shape[0]):
+        if stopped[k]:
+            x_new[k, 0] = x[k, 0]
+            x_new[k, 1] = x[k, 1]
+            p_new[k, 0] = p[k, 0]
+            p_new[k, 1] = p[k, 1]
+            continue
+        if clear_one(x[k, 0], x[k, 1], x_new[k, 0], x_new[k, 1], edges, ptr, idx, land, geom):
+            continue
+        # the cells around the step (a step is under a cell long)
+        i0 = int(np.floor((min(x[k, 0], x_new[k, 0]) - geom[0]) / geom[2]))
+        j0 = int(np.floor((min(x[k, 1], x_new[k, 1]) - geom[1]) / geom[3]))
+        m = 0
+        for j in range(max(j0 - 1, 0), min(j0 + 3, ny)):
+            for i in range(max(i0 - 1, 0), min(i0 + 3, nx)):
+                if m < cells.shape[0]:
+                    cells[m] = j * nx + i
+                    m += 1
+        f = first_crossing(x[k, 0], x[k, 1], x_new[k, 0], x_new[k, 1], edges, ptr, idx, cells[:m])
+        f = max(f - 1e-3, 0.0)
+        x_new[k, 0] = x[k, 0] + f * (x_new[k, 0] - x[k, 0])
+        x_new[k, 1] = x[k, 1] + f * (x_new[k, 1] - x[k, 1])
+        p_new[k, 0] = p[k, 0]
+        p_new[k, 1] = p[k, 1]
+        stopped[k] = True
 
 
 def start_front(flow: Flow, grid: Grid, start, speed: float, t0: float, radius: float,
@@ -283,9 +318,9 @@ def start_front(flow: Flow, grid: Grid, start, speed: float, t0: float, radius: 
     smallest = 2.0 * h / speed
 
     def blocked(x, t):
-        # a front whose rays touch land or come near an obstacle is not clear: a try that
-        # would be halved for it stops there
-        if grid.has_land and _near_land(x, h, grid.xc, grid.yc, grid.dx, grid.dy, grid.land):
+        # a front whose rays come within a cell of the coast or near an obstacle is not clear:
+        # a try that would be halved for it stops there
+        if grid.has_land and _near_coast(x, h, grid):
             return True
         return not _clear_of(obstacles, np.array([t]), x[None], clearance)
 
@@ -340,22 +375,40 @@ def _simple(poly: np.ndarray) -> bool:
 
 
 def _touches_land(grid: Grid, xs: np.ndarray, margin: float) -> bool:
-    if not grid.has_land:
-        return False
-    pts = xs.reshape(-1, 2)
-    lo = pts.min(axis=0) - margin
-    hi = pts.max(axis=0) + margin
-    # the cells whose centres lie in the box around the rays
-    i0, i1 = np.searchsorted(grid.xc, [lo[0], hi[0]], side="right")
-    j0, j1 = np.searchsorted(grid.yc, [lo[1], hi[1]], side="right")
-    X, Y = np.meshgrid(grid.xc[i0:i1], grid.yc[j0:j1])
-    land = grid.land[j0:j1, i0:i1]
-    box = (X > lo[0]) & (X < hi[0]) & (Y > lo[1]) & (Y < hi[1]) & land
-    if not box.any():
-        return False
-    lx, ly = X[box], Y[box]
-    d = np.min(np.hypot(pts[:, None, 0] - lx[None], pts[:, None, 1] - ly[None]), axis=0)
-    return bool((d < margin).any() or (signed_distance(xs[-1], np.stack([lx, ly], 1)) < 0).any())
+    # whether a ray comes within ``margin`` of the coast (stopped rays are on it)
+    return grid.has_land and _near_coast(xs.reshape(-1, 2), margin, grid)
+
+
+def _near_coast(pts: np.ndarray, margin: float, grid: Grid) -> bool:
+    coast = grid.coast
+    return bool(_within_of_coast(np.ascontiguousarray(pts, dtype=float), margin, coast.edges, coast.ptr,
+                                 coast.idx, coast.land, grid._geom))
+
+
+@nb.njit(cache=True)
+def _within_of_coast(pts, margin, edges, ptr, idx, land, geom):  # pragma: no cover - compiled
+    # whether a point lies on land or within ``margin`` of a coast edge
+    x0, y0, dx, dy = geom[0], geom[1], geom[2], geom[3]
+    nx, ny = int(geom[4]), int(geom[5])
+    for k in range(pts.shape[0]):
+        px, py = pts[k, 0], pts[k, 1]
+        if on_land_one(px, py, edges, ptr, idx, land, geom):
+            return True
+        i0 = max(int(np.floor((px - margin - x0) / dx)), 0)
+        i1 = min(int(np.floor((px + margin - x0) / dx)), nx - 1)
+        j0 = max(int(np.floor((py - margin - y0) / dy)), 0)
+        j1 = min(int(np.floor((py + margin - y0) / dy)), ny - 1)
+        for j in range(j0, j1 + 1):
+            for i in range(i0, i1 + 1):
+                c = j * nx + i
+                for q in range(ptr[c], ptr[c + 1]):
+                    e = edges[idx[q]]
+                    ex, ey = e[2] - e[0], e[3] - e[1]
+                    ll = ex * ex + ey * ey
+                    t = 0.0 if ll == 0.0 else min(max(((px - e[0]) * ex + (py - e[1]) * ey) / ll, 0.0), 1.0)
+                    if np.hypot(px - e[0] - t * ex, py - e[1] - t * ey) < margin:
+                        return True
+    return False
 
 
 @nb.njit(cache=True, fastmath=FASTMATH)

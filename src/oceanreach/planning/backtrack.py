@@ -316,6 +316,32 @@ def _flyable(p, q, t, h, vel, speed) -> bool:
     return disc >= 0.0 and du + np.sqrt(disc) > 0.0
 
 
+def _fly_until(xy, t0, speed, flow, name, durations, t_end, rounds: int = 40):
+    """The polyline flown at the fraction a ≤ 1 of ``speed`` that arrives at ``t_end`` (to 1e-9
+    of the duration, by bisection on a; the slowest fraction the current lets the vehicle hold
+    the polyline at, if it would still be early): ``(t, heading, a)``."""
+    lo, hi = 0.0, 1.0
+    best = fly(xy, t0, speed, flow, name=name, durations=durations)
+    best = (*best, 1.0)
+    span = t_end - t0
+    for _ in range(rounds):
+        a = 0.5 * (lo + hi)
+        try:
+            t, heading = fly(xy, t0, a * speed, flow, name=name,
+                             durations=None if durations is None else durations / a)
+        except BacktrackFailure:  # too slow to hold the polyline against the current
+            lo = a
+            continue
+        if t[-1] > t_end:
+            lo = a
+        else:
+            hi = a
+            best = (t, heading, a)
+        if abs(t[-1] - t_end) <= 1e-9 * span:
+            return t, heading, a
+    return best
+
+
 def _reachable_join(front: np.ndarray, ps: list, vel, t: float, speed: float, tries: int = 12):
     """``(k, r)``: the first of the backtracked points from the start front on (``ps[-1 - k]``)
     that a straight leg from some point ``r`` of the front (its vertices) reaches at constant
@@ -365,11 +391,17 @@ def _clip(p0, p1, coast, geom):
 
 
 def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "vehicle",
-              step: float | None = None, keep_out=None) -> Route:
+              step: float | None = None, keep_out=None, arrive_at: float | None = None) -> Route:
     """The time-optimal route from ``result.start`` to ``goal`` (Eq. 8), flown at the vehicle's
     speed (its times and headings those of a vehicle holding it, its arrival time its own);
     ``keep_out(p) -> p``, if given, moves each backtracked point (used by callers that know of
-    land the grid was not given)."""
+    land the grid was not given).
+
+    ``arrive_at``: a time the route must reach the goal at (a formation's next optimisation
+    time, when the group is to be there together): the route is then flown at the one fraction
+    of the speed that arrives then (``Route.speeds``; at full speed, and at most a little later,
+    when even that is not enough: the solve's accuracy).
+    """
     grid, flow, F, disc = result.grid, result.flow, result.speed, result.disc
     coast = grid.coast
     geom = grid._geom
@@ -409,7 +441,11 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
 
     def done(xy, unique=True, durations=None):
         t, heading = fly(xy, result.t0, F, flow, name=name, durations=durations)
-        return Route(t=t, xy=xy, heading=heading, speed=F, start=tuple(result.start),
+        speeds = None
+        if arrive_at is not None and t[-1] < arrive_at:
+            t, heading, a = _fly_until(xy, result.t0, F, flow, name, durations, arrive_at)
+            speeds = None if a >= 1.0 else np.full(len(t), a * F)
+        return Route(t=t, xy=xy, heading=heading, speed=F, speeds=speeds, start=tuple(result.start),
                      goal=tuple(goal), t0=result.t0, arrival_time=float(t[-1]), unique=unique,
                      name=name, info={"front_arrival": float(arrival_time)})
 

@@ -297,13 +297,17 @@ def test_followers_ahead_slow_down_to_keep_the_pattern():
               speed=(10.0, 20.0, 20.0), N=4, d_max=0.15)
     fast = plan_formation(still, GRID, **kw)
     slowed = plan_formation(still, GRID, slow=(0.75, 0.5), **kw)
-    assert fast.gamma_max > 0.5 and all(r.speeds is None for r in fast.followers)  # (measured 0.74)
+    # (measured 0.74; at full speed, but for the fraction of a per cent a flown segment slows by to
+    # arrive with the others, where the front it was planned on came later than its route does)
+    assert fast.gamma_max > 0.5
+    assert all(r.speeds is None or r.speeds.min() > 0.99 * r.speed for r in fast.followers)
     offsets0 = np.array(FOLLOWERS) - np.array(LEADER)
     for r, o0 in zip(slowed.followers, offsets0, strict=True):
         off = r.position_at(slowed.t) - slowed.leader.position_at(slowed.t)
         assert np.max(np.hypot(*(off - o0).T)) < 0.5 * H
-        np.testing.assert_array_equal(r.speed_at(r.t), 10.0)
-        assert r.speed == 20.0 and r.summary()["min_speed"] == 10.0
+        # at 10 (less the 0.3 % a flown segment slows by to arrive with the others)
+        np.testing.assert_allclose(r.speed_at(r.t), 10.0, rtol=5e-3)
+        assert r.speed == 20.0 and r.summary()["min_speed"] == pytest.approx(10.0, rel=5e-3)
         # (measured 0.083 and 0.097 cells: the headings turn between two points at each
         # junction); at the full speed throughout it would end 0.85 beyond
         assert miss_distance(r, still) < 0.15 * H
