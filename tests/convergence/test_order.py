@@ -24,20 +24,20 @@ finest pair; errors on h = 1/50, 1/100, 1/200, 1/400):
 study       preset    fit   local  RMS error
 ==========  ========  ====  =====  ==========================================
 preset      fast      0.98   1.02   9.21e-3  4.80e-3  2.37e-3
-preset      default   2.18   2.12   1.49e-3  3.14e-4  7.25e-5
-preset      accurate  2.04   1.99   2.74e-4  6.41e-5  1.61e-5
+preset      default   2.07   2.02   1.25e-3  2.89e-4  7.12e-5
+preset      accurate  2.03   1.98   2.72e-4  6.43e-5  1.63e-5
 r0          fast      1.03   1.01   9.21e-3  4.37e-3  2.15e-3  1.07e-3
-r0          default   2.20   2.01   1.49e-3  2.51e-4  6.02e-5  1.49e-5
-r0          accurate  2.18   2.05   2.74e-4  6.09e-5  1.25e-5  3.00e-6
-r0-band8    fast      1.02   1.01   8.92e-3  4.34e-3  2.15e-3  1.07e-3
-r0-band8    default   2.07   1.84   1.25e-3  2.38e-4  5.90e-5  1.65e-5
-r0-band8    accurate  2.13   2.04   2.32e-4  6.26e-5  1.21e-5  2.95e-6
-r0-band16   fast      1.06   1.01   9.73e-3  4.39e-3  2.16e-3  1.07e-3
-r0-band16   default   2.23   2.01   1.61e-3  2.61e-4  6.08e-5  1.51e-5
-r0-band16   accurate  2.24   2.04   3.09e-4  6.09e-5  1.24e-5  3.00e-6
+r0          default   2.12   2.00   1.25e-3  2.38e-4  5.90e-5  1.47e-5
+r0          accurate  2.18   2.03   2.72e-4  6.09e-5  1.23e-5  2.99e-6
+r0-narrow   fast      1.01   1.01   8.83e-3  4.33e-3  2.15e-3  1.07e-3
+r0-narrow   default   2.03   1.99   1.03e-3  2.34e-4  5.88e-5  1.48e-5
+r0-narrow   accurate  2.08   2.06   2.17e-4  6.07e-5  1.25e-5  2.99e-6
+r0-wide     fast      1.09   1.01   1.04e-2  4.43e-3  2.16e-3  1.07e-3
+r0-wide     default   2.23   2.02   1.61e-3  2.56e-4  6.08e-5  1.50e-5
+r0-wide     accurate  2.24   2.05   3.13e-4  6.09e-5  1.24e-5  3.00e-6
 norebuild   fast      1.14   1.06   1.08e-2  4.64e-3  2.23e-3
-norebuild   default   2.49   2.27   1.98e-3  3.02e-4  6.27e-5
-norebuild   accurate  2.48   2.31   3.85e-4  6.13e-5  1.24e-5
+norebuild   default   2.49   2.27   1.97e-3  3.02e-4  6.27e-5
+norebuild   accurate  2.44   2.31   3.67e-4  6.13e-5  1.24e-5
 ==========  ========  ====  =====  ==========================================
 
 "fast" (Godunov, Euler) is first order, "default" (ENO2, SSP-RK2) and "accurate" (WENO5,
@@ -46,8 +46,8 @@ so WENO5 lowers the constant, not the order. Two things made this so: the start 
 size computed by characteristics (a disc of 3 cells, shrinking with h, capped every preset
 below first order), and the rebuild's curvature correction of the chords and quadratic
 crossings (distances to the chords of a convex front are too large by their sagitta, O(h²) per
-rebuild, O(h) over a solve). With the narrowest band (8 cells) the default preset's finest pair
-drops to 1.84: the rebuilds are then twice as frequent and their O(h³) residue shows.
+rebuild, O(h) over a solve). The band is rebuilt before a step reads its clamped edge
+(``Settings.rebuild_distance``), so even the narrowest band the settings allow keeps the order.
 """
 
 import numpy as np
@@ -73,26 +73,26 @@ STUDIES = {
     "norebuild": ((50, 100, 200), True, "domain"),
 }
 
-# Measured (at the commit that starts the front from characteristics): fitted order, local
-# order of the finest pair, RMS error on the finest grid. Asserted: fit ≥ measured − 0.1 and
+# Measured (at the commit that rebuilds the band before a step reads its edge): fitted order,
+# local order of the finest pair, RMS error on the finest grid. Asserted: fit ≥ measured − 0.1 and
 # local ≥ measured − 0.15 (the order is a derived quantity of a few errors: a 0.1 margin is a
 # 7 % change of an error ratio of 2), and e(finest) ≤ 1.5 × measured.
 MEASURED = {
     ("preset", "fast"): (0.98, 1.02, 2.37e-3),
-    ("preset", "default"): (2.18, 2.12, 7.25e-5),
-    ("preset", "accurate"): (2.04, 1.99, 1.61e-5),
+    ("preset", "default"): (2.07, 2.02, 7.12e-5),
+    ("preset", "accurate"): (2.03, 1.98, 1.63e-5),
     ("r0", "fast"): (1.03, 1.01, 1.07e-3),
-    ("r0", "default"): (2.20, 2.01, 1.49e-5),
-    ("r0", "accurate"): (2.18, 2.05, 3.00e-6),
-    ("r0-band8", "fast"): (1.02, 1.01, 1.07e-3),
-    ("r0-band8", "default"): (2.07, 1.84, 1.65e-5),
-    ("r0-band8", "accurate"): (2.13, 2.04, 2.95e-6),
-    ("r0-band16", "fast"): (1.06, 1.01, 1.07e-3),
-    ("r0-band16", "default"): (2.23, 2.01, 1.51e-5),
-    ("r0-band16", "accurate"): (2.24, 2.04, 3.00e-6),
+    ("r0", "default"): (2.12, 2.00, 1.47e-5),
+    ("r0", "accurate"): (2.18, 2.03, 2.99e-6),
+    ("r0-narrow", "fast"): (1.01, 1.01, 1.07e-3),
+    ("r0-narrow", "default"): (2.03, 1.99, 1.48e-5),
+    ("r0-narrow", "accurate"): (2.08, 2.06, 2.99e-6),
+    ("r0-wide", "fast"): (1.09, 1.01, 1.07e-3),
+    ("r0-wide", "default"): (2.23, 2.02, 1.50e-5),
+    ("r0-wide", "accurate"): (2.24, 2.05, 3.00e-6),
     ("norebuild", "fast"): (1.14, 1.06, 2.23e-3),
     ("norebuild", "default"): (2.49, 2.27, 6.27e-5),
-    ("norebuild", "accurate"): (2.48, 2.31, 1.24e-5),
+    ("norebuild", "accurate"): (2.44, 2.31, 1.24e-5),
 }
 
 

@@ -316,19 +316,44 @@ def _flyable(p, q, t, h, vel, speed) -> bool:
     return disc >= 0.0 and du + np.sqrt(disc) > 0.0
 
 
-def _fly_until(xy, t0, speed, flow, name, durations, t_end, rounds: int = 40):
+def _thinned(xy: np.ndarray, durations, spacing: float, holdable, times=None):
+    """The polyline without points closer than ``spacing`` to the one before (the last step
+    onto the start front's time, or one the coast cut short, can be very short; the goal
+    stays), and the durations of the stretches merged (NaN when a merged one had none). A point
+    stays where the stretch merged over it could not be held (``holdable(a, b)`` false for the
+    points' indices) and its duration is unknown."""
+    keep = [0]
+    merged = []
+    acc = 0.0
+    for k in range(1, len(xy)):
+        acc += np.nan if durations is None else float(durations[k - 1])
+        last = k == len(xy) - 1
+        if not last and np.hypot(*(xy[k] - xy[keep[-1]])) < spacing:
+            nxt = acc + (np.nan if durations is None else float(durations[k]))
+            if np.isfinite(nxt) or holdable(keep[-1], k + 1):
+                continue  # merged into the next stretch
+        keep.append(k)
+        merged.append(acc)
+        acc = 0.0
+    out = np.asarray(xy)[keep]
+    return (out, None if durations is None else np.array(merged),
+            None if times is None else np.asarray(times)[keep])
+
+
+def _fly_until(xy, t0, speed, flow, name, durations, t_end, planned=None, rounds: int = 40):
     """The polyline flown at the fraction a ≤ 1 of ``speed`` that arrives at ``t_end`` (to 1e-9
     of the duration, by bisection on a; the slowest fraction the current lets the vehicle hold
     the polyline at, if it would still be early): ``(t, heading, a)``."""
     lo, hi = 0.0, 1.0
-    best = fly(xy, t0, speed, flow, name=name, durations=durations)
+    best = fly(xy, t0, speed, flow, name=name, durations=durations, planned=planned)
     best = (*best, 1.0)
     span = t_end - t0
     for _ in range(rounds):
         a = 0.5 * (lo + hi)
         try:
             t, heading = fly(xy, t0, a * speed, flow, name=name,
-                             durations=None if durations is None else durations / a)
+                             durations=None if durations is None else durations / a,
+                             planned=None if planned is None else t0 + (planned - t0) / a)
         except BacktrackFailure:  # too slow to hold the polyline against the current
             lo = a
             continue
@@ -439,11 +464,18 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
             return fallback
         return np.array([ax, ay]) / n
 
-    def done(xy, unique=True, durations=None):
-        t, heading = fly(xy, result.t0, F, flow, name=name, durations=durations)
+    def done(xy, unique=True, durations=None, times=None):
+        # (times: the backtracking's own at the points, for the current a merged stretch meets)
+        planned = times
+        times = np.full(len(xy), result.t0) if times is None else times
+        xy, durations, planned = _thinned(xy, durations, 0.05 * cell,
+                                          lambda a, b: _flyable(xy[b], xy[a],
+                                                                0.5 * (times[a] + times[b]), 0.0,
+                                                                vel, F), planned)
+        t, heading = fly(xy, result.t0, F, flow, name=name, durations=durations, planned=planned)
         speeds = None
         if arrive_at is not None and t[-1] < arrive_at:
-            t, heading, a = _fly_until(xy, result.t0, F, flow, name, durations, arrive_at)
+            t, heading, a = _fly_until(xy, result.t0, F, flow, name, durations, arrive_at, planned)
             speeds = None if a >= 1.0 else np.full(len(t), a * F)
         return Route(t=t, xy=xy, heading=heading, speed=F, speeds=speeds, start=tuple(result.start),
                      goal=tuple(goal), t0=result.t0, arrival_time=float(t[-1]), unique=unique,
@@ -557,10 +589,10 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
         else:
             k, r = _reachable_join(disc.polygon, ps, vel, t_disc, F)
             ray_t, ray_xy, _ = disc.track(r)
-            ps, steps = ps[:len(ps) - k], steps[:len(steps) - k]
+            ps, ts, steps = ps[:len(ps) - k], ts[:len(ts) - k], steps[:len(steps) - k]
             join = [np.nan]
     if keep_out is not None:  # the start itself stays where it is
         ray_xy = kept_out(ray_xy, keep_out, 1, len(ray_xy))
     xy = np.concatenate([ray_xy, np.array(ps[::-1])])
     durations = np.concatenate([np.diff(ray_t), join, steps[::-1]])
-    return done(xy, unique, durations)
+    return done(xy, unique, durations, np.concatenate([ray_t, np.array(ts[::-1])]))

@@ -44,7 +44,8 @@ def _ground(d, u, v, speed):
     return s, np.arctan2(s * d[1] - v, s * d[0] - u)
 
 
-def fly(xy: np.ndarray, t_start: float, speed, flow, *, name: str = "route", durations=None):
+def fly(xy: np.ndarray, t_start: float, speed, flow, *, name: str = "route", durations=None,
+        planned=None):
     """Times (n,) and headings (n,) of a vehicle flying the polyline ``xy`` (n, 2) from
     ``t_start`` at ``speed`` through the water (a number, or an array (n - 1,) per stretch).
 
@@ -53,6 +54,12 @@ def fly(xy: np.ndarray, t_start: float, speed, flow, *, name: str = "route", dur
     backtracking's own steps), how long that took, NaN for the others. Such a stretch whose chord
     cannot be held (in a strongly sheared current the chord of a curved track can leave the cone
     of directions the vehicle can hold) is flown as integrated, in that time.
+
+    ``planned`` (n,), optional: the times the planner put the points at. A stretch that can be
+    neither held nor was integrated takes its planned time (in a current several times the
+    vehicle's speed, a correction the backtracking made can leave such a stretch: its implied
+    speed through the water, more than the vehicle's, is then what ``implied_speed_ratio``
+    reports); without them it is an error.
 
     Each stretch is flown at the heading that holds it, which is the heading at its middle
     time; the schedule at the points (``Route.heading``, interpolated linearly in time) is the
@@ -86,9 +93,13 @@ def fly(xy: np.ndarray, t_start: float, speed, flow, *, name: str = "route", dur
         if np.isfinite(s):  # the current at the middle, at the middle time
             u, v = flow.velocity_at(mid[0], mid[1], t[k] + 0.5 * L / s)
             s, h = _ground(d, u, v, F)
+        dur = np.nan
         if not np.isfinite(s) and durations is not None and np.isfinite(durations[k]) \
                 and durations[k] > 0:
             dur = float(durations[k])
+        elif not np.isfinite(s) and planned is not None and planned[k + 1] > planned[k]:
+            dur = float(planned[k + 1] - planned[k])
+        if np.isfinite(dur):
             u, v = flow.velocity_at(mid[0], mid[1], t[k] + 0.5 * dur)
             t[k + 1] = t[k] + dur
             heading[k] = np.arctan2((b[1] - a[1]) / dur - v, (b[0] - a[0]) / dur - u)

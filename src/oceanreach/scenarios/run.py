@@ -177,7 +177,13 @@ def _plan(problem: Problem, report) -> dict:
                                   "currents, limits the mission)", result=exc.result) from None
         unreached += [v.name for v, r in zip(vs, routes, strict=True) if r is None]
         if p.compare_blind:
-            free = plan_many(flow, grid, progress=report.front("front ignoring the obstacles"), **common)
+            # backtracked as the routes among the obstacles are (on the kept level sets when
+            # obstacles move), so that a route no obstacle comes near is the same route
+            moving = any(not getattr(o, "steady", False) for o in obs)
+            blind_common = {**common, "settings": settings.replace(keep_levels=True) if moving
+                            else settings}
+            free = plan_many(flow, grid, progress=report.front("front ignoring the obstacles"),
+                             **blind_common)
             unreached += [v.name for v, r in zip(vs, free, strict=True) if r is None]
             keep = [a is not None and b is not None for a, b in zip(routes, free, strict=True)]
             h = min(grid.dx, grid.dy)
