@@ -141,7 +141,6 @@ class Coast:
 def _mask_edges(land: np.ndarray, geom) -> np.ndarray:
     """The sides between land and water cells, as edges (the domain's edges are not coast)."""
     x0, y0, dx, dy = geom[:4]
-    ny, nx = land.shape
     j, i = np.nonzero(land[:, 1:] != land[:, :-1])  # x-faces at xf[i + 1]
     xe = x0 + (i + 1) * dx
     vert = np.stack([xe, y0 + j * dy, xe, y0 + (j + 1) * dy], 1)

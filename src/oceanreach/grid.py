@@ -7,7 +7,6 @@ Cells are finite volumes: ``nx`` cells along x and ``ny`` along y, with centres 
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numba as nb

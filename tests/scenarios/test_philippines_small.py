@@ -31,8 +31,11 @@ def test_glider_avoids_the_patrols_and_stays_off_land(cache, tmp_path):
     assert {v["name"] for v in s["vehicles"]} == {"glider", "glider-b"}
     for v in s["vehicles"]:  # clear of both patrols at every time (a tenth of a cell of slack)
         assert min(c["clearance"] for c in v["clearances"]) > -0.1 * 15e3
-    for r in s["geographic"]["routes"]:  # off the polygons too, round land the grid misses
-        assert r["on_land_m"] == 0.0 and r["detour_m"] >= 0.0
+    for r in s["geographic"]["routes"]:  # off the full-resolution shorelines, planned on them
+        assert r["on_land_m"] == 0.0
+    assert s["geographic"]["coastline"]["checked_against"] == "f"
+    for v in s["vehicles"]:  # flown at their speed
+        assert v["flight"]["max_speed_ratio"] <= 1.05
     for c in s["comparison"]:
         assert c["delay"] > -0.05 * 86400  # avoiding is never faster, beyond the solver's error
     assert (out / "routes.geojson").exists() and (out / "routes.gpx").exists()

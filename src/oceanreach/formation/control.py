@@ -40,7 +40,7 @@ from oceanreach.formation.tracks import disc_tracks, field_tracks
 from oceanreach.grid import Grid
 from oceanreach.levelset.solver import check_flow_and_grid, reach, resolve_settings
 from oceanreach.levelset.start import StartFront, _rays, start_front
-from oceanreach.planning.backtrack import backtrack, kept_out
+from oceanreach.planning.backtrack import backtrack
 from oceanreach.planning.plan import check_clearance, plan
 from oceanreach.planning.route import Route
 
@@ -161,9 +161,8 @@ def _subgrid(grid: Grid, centre, radius: float) -> Grid:
 class _Front:
     """A follower's short-term front from ``y`` at ``t0`` to ``t1`` and its optimal segments."""
 
-    def __init__(self, flow, grid, y, t0, t1, speed, settings, obstacles, spacing, keep_out=None):
+    def __init__(self, flow, grid, y, t0, t1, speed, settings, obstacles, spacing):
         self.t0, self.t1 = t0, t1
-        self.keep_out = keep_out
         h = max(grid.dx, grid.dy)
         margin = settings.obstacle_margin * h
         vmax = flow.max_speed(t0, t1)
@@ -176,7 +175,7 @@ class _Front:
         if disc is not None:
             self.exact = True
             self.disc = disc
-            self.points = self._off_land(self._wet_rays(grid, _resample(disc.polygon, spacing, closed=True)))
+            self.points = self._wet_rays(grid, _resample(disc.polygon, spacing, closed=True))
             return
         if speed * (t1 - t0) < 4.0 * h:
             # too short an interval for the level set to resolve: the rays at t1, where they
@@ -189,7 +188,7 @@ class _Front:
             keep = ~grid.dry(pts[:, 0], pts[:, 1])
             for ob in obstacles:
                 keep &= ob.signed_distance(pts[:, 0], pts[:, 1], t1) > margin
-            self.points = self._off_land(self._wet_rays(grid, pts[keep]))
+            self.points = self._wet_rays(grid, pts[keep])
             return
         self.exact = False
         radius = (speed + vmax) * (t1 - t0) + (settings.band_width + 4) * h
@@ -205,7 +204,7 @@ class _Front:
         pts = np.vstack(pts) if pts else np.zeros((0, 2))
         if pts.shape[0]:
             pts = pts[~sub.dry(pts[:, 0], pts[:, 1])]
-        self.points = self._off_land(pts)
+        self.points = pts
 
     def _wet_rays(self, grid, pts: np.ndarray) -> np.ndarray:
         # on an exact front a point between a ray stopped by a coast and a free one is reached
@@ -214,16 +213,6 @@ class _Front:
             return pts
         tr = disc_tracks(self.disc, pts, np.linspace(self.t0, self.t1, 33))
         return pts[~grid.dry(tr[..., 0], tr[..., 1]).any(axis=1)]
-
-    def _off_land(self, pts: np.ndarray) -> np.ndarray:
-        # candidates on land the grid does not hold (keep_out would move them) are no candidates
-        if self.keep_out is None or len(pts) == 0:
-            return pts
-        on_land = getattr(self.keep_out, "on_land", None)
-        if on_land is not None:
-            return pts[~np.asarray(on_land(pts[:, 0], pts[:, 1]), dtype=bool)]
-        keep = np.array([np.array_equal(np.asarray(self.keep_out(p), dtype=float), p) for p in pts])
-        return pts[keep]
 
     def tracks(self, points, times) -> np.ndarray:
         """Positions (n, S, 2) at ``times`` on the optimal segments ending at ``points``."""
@@ -234,12 +223,9 @@ class _Front:
     def segment(self, z, name: str) -> Route:
         if self.exact:
             t, xy, heading = self.disc.track(z)
-            if self.keep_out is not None:  # the rays may cross land the grid does not hold
-                xy = kept_out(xy, self.keep_out, 1, len(xy) - 1)
             return Route(t=t, xy=xy, heading=heading, speed=self.disc.speed, start=tuple(xy[0]),
                          goal=tuple(map(float, z)), t0=self.t0, arrival_time=self.t1, name=name)
-        return backtrack(self.result, tuple(map(float, z)), self.t1, name=name, keep_out=self.keep_out,
-                         arrive_at=self.t1)
+        return backtrack(self.result, tuple(map(float, z)), self.t1, name=name, arrive_at=self.t1)
 
 
 class _Fronts:
@@ -288,7 +274,7 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
                    N: int | None = 3, times=None, score=None, d_min: float = 0.0,
                    d_max: float = np.inf, fallback: str = "relax", settings=None, obstacles=(),
                    spacing: float | None = None, samples_per_interval: int = 40,
-                   reference: str = "leader", progress=None, keep_out=None, along: int = 0,
+                   reference: str = "leader", progress=None, along: int = 0,
                    regroup: bool = False, max_delay: float = 0.25, slow=()) -> FormationResult:
     """Algorithm 1: the leader's time-optimal route, and followers that keep the pattern.
 
@@ -318,8 +304,6 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
         also bound each vehicle's distance from the centre). Vectorised, not compiled: slower.
     progress : callable(k, n), optional
         Called after each of the ``n`` optimisations (``k`` = 1 … n).
-    keep_out : callable(p) -> p, optional
-        Moves backtracked points off land the grid does not resolve (every route and segment).
     along : int
         Sub-times inside each interval (besides its end) at which the search also checks the
         bounds and scores the pattern, on each candidate's optimal segment: a combination's
@@ -402,8 +386,7 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
         speeds = np.concatenate([speeds[:1], speeds])
         centroid = tuple(np.mean(np.array(followers), axis=0))
         leader = plan(flow, grid, start=centroid, goal=leader_goal, speed=float(speeds[0]), t0=t0,
-                      settings=settings, obstacles=obstacles, name="centre", simulate=False,
-                      keep_out=keep_out)
+                      settings=settings, obstacles=obstacles, name="centre", simulate=False)
 
         def finder(score, C, fronts, lo, hi, keep=None, tie=0.0, tol=2.0 * spacing, **_):
             # (the centre's search checks the optimisation times only)
@@ -411,8 +394,7 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
         along = 0
     else:
         leader = plan(flow, grid, start=leader_start, goal=leader_goal, speed=float(speeds[0]),
-                      t0=t0, settings=settings, obstacles=obstacles, name="leader", simulate=False,
-                      keep_out=keep_out)
+                      t0=t0, settings=settings, obstacles=obstacles, name="leader", simulate=False)
     T = list(_times(float(t0), leader.arrival_time, N, times))
     interval = (T[-1] - float(t0)) / len(T)  # the optimisation interval kept after a regroup
     regroup = regroup and reference == "leader"
@@ -430,7 +412,7 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
             progress(k_opt, len(T))
         w0 = _time.perf_counter()
         fronts = [_Fronts([_Front(flow, grid, tuple(where[k]), t_prev, t_next, a * float(speeds[k + 1]),
-                                  settings, obstacles, spacing, keep_out) for a in (1.0, *slow)])
+                                  settings, obstacles, spacing) for a in (1.0, *slow)])
                   for k in range(len(followers))]
         sub = t_prev + (t_next - t_prev) * np.arange(1, along + 2) / (along + 1)
         sub[-1] = t_next
@@ -511,7 +493,7 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
             if regroup:
                 w1 = _time.perf_counter()
                 lead = _Fronts([_Front(flow, grid, tuple(L_now), t_prev, t_next, a * float(speeds[0]),
-                                       settings, obstacles, spacing, keep_out) for a in (1.0, *slow)])
+                                       settings, obstacles, spacing) for a in (1.0, *slow)])
 
                 def verified(j, lead=lead, sub=sub, run=run):
                     # the pattern along the leader's own segment, not its track
@@ -536,7 +518,7 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
                         try:
                             new = plan(flow, grid, start=z, goal=leader_goal, speed=float(speeds[0]),
                                        t0=t_next, settings=settings, obstacles=obstacles,
-                                       name="leader", simulate=False, keep_out=keep_out)
+                                       name="leader", simulate=False)
                         except UnreachableGoal:  # from there, not within the flow's time span
                             events[-1]["leader_goal_unreachable"] = True
                     if new is not None:

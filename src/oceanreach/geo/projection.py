@@ -318,8 +318,9 @@ class GeoRegion:
         Parameters
         ----------
         land : None, array of bool (ny, nx), or Coastline
-            Land mask at the cell centres; a :class:`~oceanreach.geo.Coastline` is rasterised
-            with :meth:`Coastline.land_mask` in this region's projection.
+            Land mask at the cell centres, or a :class:`~oceanreach.geo.Coastline`, whose
+            polygons (in this region's projection) become the grid's coast: the front sees the
+            coast itself, islets and sandbars thinner than a cell included.
 
         Returns
         -------
@@ -331,8 +332,9 @@ class GeoRegion:
         grid = Grid(x=(x0, x1), y=(y0, y1), shape=shape)
         if land is None:
             return grid
-        if hasattr(land, "land_mask"):
-            land = land.land_mask(grid, self.projection)
+        if hasattr(land, "projected"):
+            land._check_covers(grid, self.projection)
+            land = land.projected(self.projection)
         return grid.with_land(land)
 
     def cell_lonlat(self, grid: Grid) -> tuple[np.ndarray, np.ndarray]:

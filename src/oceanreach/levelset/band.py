@@ -502,7 +502,7 @@ def through_water(dist, hidden, codes, rlo, rhi, dx, dy, width):
     algorithm over open faces (and diagonals whose two sides are open) from their neighbours'
     distances, up to ``width``. The steps of the grid make it at most 8 % longer than the true
     distance, never shorter: such a cell is never reached early. ``hidden`` is cleared."""
-    NY, NX = dist.shape
+    NY = dist.shape[0]
     n = 0
     for J in range(NY):
         for I in range(rlo[J], rhi[J] + 1):

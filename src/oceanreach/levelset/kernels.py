@@ -340,8 +340,7 @@ def advect_wall(src, base, out, cells, codes, frac, h, uf, vf, idx, idy, a, b):
     for m in range(cells.shape[0]):
         J = cells[m, 0]
         I = cells[m, 1]
-        c, w3, w2, w1, e1, e2, e3, s3, s2, s1, n1, n2, n3 = _wall_row(src, J, I, codes[m], frac, dx,
-                                                                      dy)
+        c, _, w2, w1, e1, e2, _, _, s2, s1, n1, n2, _ = _wall_row(src, J, I, codes[m], frac, dx, dy)
         rate = _rate_mc(c, w2, w1, e1, e2, s2, s1, n1, n2, uf[J, I + 1], uf[J, I], vf[J + 1, I],
                         vf[J, I], idx, idy)
         out[J, I] = a * base[J, I] + b * (c - h * rate)

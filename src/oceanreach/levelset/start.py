@@ -120,7 +120,6 @@ class StartFront:
         """The ray ending nearest ``point`` (interpolated between neighbouring rays): times,
         positions (n+1, 2) and headings (n+1,) from the start to the front."""
         poly = self.polygon
-        M = poly.shape[0]
         a = poly
         b = np.roll(poly, -1, axis=0)
         e = b - a

@@ -35,9 +35,10 @@ class Corners:
 
     Attributes
     ----------
-    xy : (V, 2) corner positions; out : (V, 2) unit vectors into the water; fit_ptr, fit_cell, fit_w: the padded cells (CSR) and weights
-    whose sum is the level set at the corner; src_ptr, src_cell, src_d: the padded cells within
-    the radius that see the corner, and their offsets from it; cell_ptr, cell_corner: the corners
+    xy : (V, 2) corner positions; out : (V, 2) unit vectors into the water;
+    fit_ptr, fit_cell : the padded cells (CSR) within 1.5 cells that see the corner, the level set
+    at it is continued from; src_ptr, src_cell, src_d: the padded cells within the radius that
+    see the corner, and their offsets from it; cell_ptr, cell_corner: the corners
     of each padded cell (CSR over NY * NX), for listing those in the band.
     """
 

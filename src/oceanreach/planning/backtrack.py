@@ -238,14 +238,6 @@ def _ridge_branch(result: ReachResult, field, goal, s: float) -> tuple[np.ndarra
     return None, True
 
 
-def kept_out(xy: np.ndarray, keep_out, lo: int, hi: int) -> np.ndarray:
-    """``xy`` (n, 2) with ``keep_out`` applied to the points ``lo`` … ``hi - 1``."""
-    out = np.array(xy, dtype=float)
-    for k in range(lo, hi):
-        out[k] = np.asarray(keep_out(out[k]), dtype=float)
-    return out
-
-
 class _Corners:
     """The corners of the coast the front reached, for the backtracking: where the route comes
     within ``reach`` of one that can have brought it there by its time, it runs straight to it."""
@@ -416,11 +408,9 @@ def _clip(p0, p1, coast, geom):
 
 
 def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "vehicle",
-              step: float | None = None, keep_out=None, arrive_at: float | None = None) -> Route:
+              step: float | None = None, arrive_at: float | None = None) -> Route:
     """The time-optimal route from ``result.start`` to ``goal`` (Eq. 8), flown at the vehicle's
-    speed (its times and headings those of a vehicle holding it, its arrival time its own);
-    ``keep_out(p) -> p``, if given, moves each backtracked point (used by callers that know of
-    land the grid was not given).
+    speed (its times and headings those of a vehicle holding it, its arrival time its own).
 
     ``arrive_at``: a time the route must reach the goal at (a formation's next optimisation
     time, when the group is to be there together): the route is then flown at the one fraction
@@ -484,8 +474,6 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
     if arrival_time <= t_disc:
         # a goal the exact start front already holds: the ray that reaches it
         ray_t, xy, _ = disc.track_until(goal, float(arrival_time))
-        if keep_out is not None:
-            xy = kept_out(xy, keep_out, 1, len(xy) - 1)
         return done(xy, durations=np.diff(ray_t))
     first, unique = _ridge_branch(result, field, goal, float(arrival_time))
     p = np.array(goal, dtype=float)
@@ -516,8 +504,6 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
         t_before = t
         if result.obstacles:
             q = _out_of_obstacles(result.obstacles, q, t, 0.5 * cell)
-        if keep_out is not None:
-            q = np.asarray(keep_out(q), dtype=float)
         q = _clip(p, q, coast_args, geom)
         if not _flyable(p, q, t_before, h, vel, F):
             # a correction that the vehicle could not follow (in a current far stronger than
@@ -591,8 +577,6 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
             ray_t, ray_xy, _ = disc.track(r)
             ps, ts, steps = ps[:len(ps) - k], ts[:len(ts) - k], steps[:len(steps) - k]
             join = [np.nan]
-    if keep_out is not None:  # the start itself stays where it is
-        ray_xy = kept_out(ray_xy, keep_out, 1, len(ray_xy))
     xy = np.concatenate([ray_xy, np.array(ps[::-1])])
     durations = np.concatenate([np.diff(ray_t), join, steps[::-1]])
     return done(xy, unique, durations, np.concatenate([ray_t, np.array(ts[::-1])]))

@@ -23,7 +23,7 @@ import numpy as np
 
 from oceanreach.errors import BacktrackFailure
 
-__all__ = ["TOLERANCE", "fly", "implied_speed_ratio"]
+__all__ = ["TOLERANCE", "flight_check", "fly", "implied_speed_ratio"]
 
 #: the largest speed through the water, as a multiple of the vehicle's, that a stretch at the edge
 #: of the directions it can hold may need (the bound the routes are checked against)
@@ -119,12 +119,14 @@ def fly(xy: np.ndarray, t_start: float, speed, flow, *, name: str = "route", dur
     return t, at
 
 
-def implied_speed_ratio(t: np.ndarray, xy: np.ndarray, flow, speed: float, stretch: float) -> float:
-    """The largest speed through the water, as a multiple of ``speed``, that the route's own
-    times imply over any stretch of at least ``stretch`` (length) along it: ground velocity
-    over the stretch minus the current at its middle (the middle point, the middle time)."""
+def implied_speed_ratio(t: np.ndarray, xy: np.ndarray, flow, speed, stretch: float) -> float:
+    """The largest speed through the water, as a multiple of ``speed`` (a number, or a function
+    of time: the speed scheduled at the stretch's start), that the route's own times imply over
+    any stretch of at least ``stretch`` (length) along it: ground velocity over the stretch
+    minus the current at its middle (the middle point, the middle time)."""
     t = np.asarray(t, dtype=float)
     xy = np.asarray(xy, dtype=float)
+    speed_at = speed if callable(speed) else (lambda _t, s=float(speed): s)
     s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(xy, axis=0).T))])
     worst = 0.0
     j = 0
@@ -141,5 +143,17 @@ def implied_speed_ratio(t: np.ndarray, xy: np.ndarray, flow, speed: float, stret
         pm = 0.5 * (xy[i] + xy[j])
         u, v = flow.velocity_at(pm[0], pm[1], tm)
         g = (xy[j] - xy[i]) / dt
-        worst = max(worst, float(np.hypot(g[0] - u, g[1] - v)) / speed)
+        worst = max(worst, float(np.hypot(g[0] - u, g[1] - v)) / float(speed_at(t[i])))
     return worst
+
+
+def flight_check(route, flow, stretch: float) -> dict:
+    """What flying ``route`` says of it: the largest speed through the water its times imply
+    over a stretch of ``stretch`` or more, as a multiple of its speed (at most ``TOLERANCE``
+    for a flyable route), and how its arrival compares with the front's (the solve's own
+    arrival at the goal), relative to the duration."""
+    out = {"max_speed_ratio": implied_speed_ratio(route.t, route.xy, flow, route.speed_at, stretch)}
+    front = route.info.get("front_arrival")
+    if front is not None and route.duration > 0:
+        out["arrival_vs_front"] = float((route.arrival_time - front) / (front - route.t0))
+    return out

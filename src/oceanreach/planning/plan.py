@@ -33,7 +33,6 @@ def plan(
     obstacles: Sequence = (),
     name: str = "vehicle",
     simulate: bool = True,
-    keep_out=None,
 ) -> Route:
     """The time-optimal route from ``start`` (released at ``t0``) to ``goal``.
 
@@ -65,8 +64,7 @@ def plan(
     check_flow_and_grid(flow, grid)
     goal = grid.check_point("goal", goal)
     return plan_many(flow, grid, start=start, goals=[goal], speed=speed, t0=t0, t_max=t_max,
-                     settings=settings, obstacles=obstacles, names=[name], simulate=simulate,
-                     keep_out=keep_out)[0]
+                     settings=settings, obstacles=obstacles, names=[name], simulate=simulate)[0]
 
 
 def plan_many(
@@ -84,7 +82,6 @@ def plan_many(
     simulate: bool = True,
     unreachable: str = "raise",
     progress=None,
-    keep_out=None,
 ) -> list[Route]:
     """Routes from one start and release time to several goals, sharing one forward solve.
 
@@ -92,8 +89,7 @@ def plan_many(
     ``route.clearances`` the smallest clearance from each. ``unreachable="skip"`` puts None in
     the place of a goal the front does not reach by ``t_max`` instead of raising
     :class:`UnreachableGoal` (the other routes are still returned). ``progress(t, steps)`` is
-    called as the front advances; ``keep_out(p) -> p`` moves backtracked points off land the
-    grid does not resolve (see :func:`~oceanreach.planning.backtrack.backtrack`).
+    called as the front advances.
     """
     if unreachable not in ("raise", "skip"):
         raise InvalidInput(f"unreachable = {unreachable!r}: choose 'raise' or 'skip'")
@@ -113,7 +109,7 @@ def plan_many(
         if not np.isfinite(t_arr):
             routes.append(None)
             continue
-        route = backtrack(result, goal, t_arr, name=name, keep_out=keep_out)
+        route = backtrack(result, goal, t_arr, name=name)
         miss = miss_distance(route, flow) if simulate else float("nan")
         clearances = check_clearance(route, result.obstacles, grid)
         routes.append(replace(route, miss_distance=miss, clearances=clearances,

@@ -120,6 +120,7 @@ class Route:
             "duration": self.duration,
             "length": self.length,
             "miss_distance": float(self.miss_distance),
+            **({"flight": self.info["flight"]} if "flight" in self.info else {}),
             "unique": bool(self.unique),
             **({"clearances": [c.summary() for c in self.clearances]} if self.clearances else {}),
         }

@@ -100,13 +100,9 @@ def _geo(spec: S.Spec, progress):
             coast = Coastline.load(region, d.coastline)
         except InvalidInput as exc:
             raise ScenarioError(f"domain.coastline = {d.coastline!r}: {exc}") from None
-    # the planning grid's land: the polygons at the cell centres, with water cells that touch
-    # only at a corner separated (the front would leak through the corner; see close_corner_gaps)
-    grid = region.grid()
-    if coast is not None:
-        from oceanreach.geo.coastline import close_corner_gaps
-
-        grid = region.grid(land=close_corner_gaps(coast.land_mask(grid, region.projection)))
+    # the planning grid's land: the coastline's polygons themselves (the grid knows which faces
+    # between cell centres they close)
+    grid = region.grid(land=coast) if coast is not None else region.grid()
     start = np.datetime64(spec.start_date.replace(tzinfo=None) if spec.start_date.tzinfo is None
                           else spec.start_date.astimezone(_UTC).replace(tzinfo=None), "ms")
     return Geo(region=region, projection=region.projection, coastline=coast, start_date=start), grid

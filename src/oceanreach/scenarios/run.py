@@ -38,7 +38,8 @@ import numpy as np
 from oceanreach.errors import InvalidInput, UnreachableGoal
 from oceanreach.io.outputs import reach_dataset, write_netcdf, write_routes_csv, write_summary
 from oceanreach.levelset.settings import Settings
-from oceanreach.planning.plan import check_clearance, plan_many
+from oceanreach.planning.fly import flight_check
+from oceanreach.planning.plan import plan_many
 from oceanreach.scenarios import schema as S
 from oceanreach.scenarios.build import Problem, build
 
@@ -154,9 +155,6 @@ def run(spec: S.Spec, out, *, doc: dict | None = None, base: Path | None = None,
 def _plan(problem: Problem, report) -> dict:
     spec, grid, flow, obs = problem.spec, problem.grid, problem.flow, problem.obstacles
     p = spec.planning
-    keep_out = None
-    if problem.geo is not None and problem.geo.coastline is not None:
-        keep_out = problem.geo.coastline.keep_off(problem.geo.projection)
     settings = Settings.preset(p.preset)
     if p.max_step is not None:
         settings = settings.replace(max_step=p.max_step)
@@ -166,7 +164,7 @@ def _plan(problem: Problem, report) -> dict:
         v0 = vs[0]
         common = dict(start=v0.start, goals=[v.goal for v in vs], speed=v0.speed, t0=v0.release,
                       t_max=p.t_max, settings=settings, simulate=p.simulate,
-                      names=[v.name for v in vs], unreachable=p.unreachable, keep_out=keep_out)
+                      names=[v.name for v in vs], unreachable=p.unreachable)
         label = f"solve-{k + 1}"
         who = ", ".join(v.name for v in vs[:4]) + (f" and {len(vs) - 4} more" if len(vs) > 4 else "")
         try:
@@ -196,27 +194,20 @@ def _plan(problem: Problem, report) -> dict:
         aware += routes
     groups = []
     for k, f in enumerate(spec.formations):
-        groups.append(_formation(problem, f, settings, report, keep_out))
+        groups.append(_formation(problem, f, settings, report))
         _solve(solves, [groups[-1]["result"].leader], f"formation-{k + 1}", [f"{f.name}/{f.leader.name}"],
                bool(obs))
-    if keep_out is not None:
-        # the grid's mask misses land thinner than a cell: go round what the routes still cut
-        coast, proj = problem.geo.coastline, problem.geo.projection
+    # each route flown at its speed: the speed through the water its times imply, and its
+    # arrival against the front's
+    cell = min(grid.dx, grid.dy)
 
-        def around(r, blind=False):
-            out = coast.detour(r, proj)
-            if out is r or not obs:
-                return out
-            if blind:
-                h = min(grid.dx, grid.dy)
-                return replace(out, clearances=tuple(o.clearance_along(out.t, out.xy, spacing=0.1 * h)
-                                                     for o in obs))
-            return replace(out, clearances=check_clearance(out, obs, grid))
+    def checked(r):
+        return replace(r, info={**r.info, "flight": flight_check(r, flow, cell)})
 
-        aware = [around(r) for r in aware]
-        blind = [around(r, blind=True) for r in blind]
-        for g in groups:
-            g["routes"] = [around(r) for r in g["routes"]]
+    aware = [checked(r) for r in aware]
+    blind = [checked(r) for r in blind]
+    for g in groups:
+        g["routes"] = [checked(r) for r in g["routes"]]
     return {"aware": aware, "blind": blind, "unreached": sorted(set(unreached)), "solves": solves,
             "formations": groups}
 
@@ -228,7 +219,7 @@ def _solve(solves: list, routes, label: str, names, obstacles: bool) -> None:
                        "obstacles": obstacles})
 
 
-def _formation(problem: Problem, f: S.Formation, settings, report, keep_out=None) -> dict:
+def _formation(problem: Problem, f: S.Formation, settings, report) -> dict:
     from oceanreach.formation import FixedOffsets, RegularPolygon, local_formation, plan_formation
 
     score = (RegularPolygon(f.score.lambda_side, f.score.lambda_angle)
@@ -240,7 +231,7 @@ def _formation(problem: Problem, f: S.Formation, settings, report, keep_out=None
         problem.flow, problem.grid, leader_start=f.leader.start, leader_goal=f.leader.goal,
         followers=starts, speed=speed, t0=f.leader.release, N=f.N, times=f.times, score=score,
         d_min=f.d_min, d_max=np.inf if f.d_max is None else f.d_max, fallback=f.fallback,
-        settings=settings, obstacles=problem.obstacles, reference=f.reference, keep_out=keep_out,
+        settings=settings, obstacles=problem.obstacles, reference=f.reference,
         along=f.along, regroup=f.regroup, max_delay=f.max_delay, slow=f.slow,
         progress=report.count(f"formation {f.name}: {1 + len(f.followers)} vehicles, pattern optimisations"))
     names = [f.leader.name] + [m.name for m in f.followers]
@@ -330,10 +321,14 @@ def _geo_outputs(stage: Path, problem: Problem, routes: list, blind: list) -> di
     out = {"projection": geo.projection.crs.srs, "start_date": str(geo.start_date) + "Z",
            "region": {"lon": list(geo.region.lon), "lat": list(geo.region.lat),
                       "resolution_m": geo.region.resolution}, "routes": []}
+    truth = None
     if geo.coastline is not None:
-        from oceanreach.geo.coastline import LICENCE
+        from oceanreach.geo.coastline import LICENCE, Coastline
 
-        out["coastline"] = {"resolution": problem.spec.domain.coastline, "credit": LICENCE}
+        # every route is checked against the full-resolution shorelines, whatever it was planned on
+        truth = geo.coastline if geo.coastline.resolution == "f" else Coastline.load(geo.region, "f")
+        out["coastline"] = {"resolution": problem.spec.domain.coastline, "checked_against": "f",
+                            "credit": LICENCE}
     for r in everything:
         (slon, slat), (glon, glat) = (geo.projection.inverse(*r.start), geo.projection.inverse(*r.goal))
         entry = {"name": r.name, "start": format_position(float(slon), float(slat)),
@@ -341,10 +336,8 @@ def _geo_outputs(stage: Path, problem: Problem, routes: list, blind: list) -> di
                  "start_lonlat": [float(slon), float(slat)], "goal_lonlat": [float(glon), float(glat)],
                  "departure": str(geo.date(r.t0)) + "Z", "arrival": str(geo.date(r.arrival_time)) + "Z",
                  "duration_days": r.duration / 86400.0, "length_km": r.length / 1e3}
-        if geo.coastline is not None:
-            entry["on_land_m"] = geo.coastline.land_length(r, geo.projection)
-            entry["detour_m"] = float(r.info.get("detour_m", 0.0))
-            entry["detour_stretch"] = float(r.info.get("detour_stretch", 1.0))
+        if truth is not None:
+            entry["on_land_m"] = truth.land_length(r, geo.projection)
         out["routes"].append(entry)
     return out
 

@@ -115,7 +115,7 @@ class Domain(Section):
     cells: tuple[Annotated[int, Field(ge=4)], Annotated[int, Field(ge=4)]] | None = None
     resolution: Annotated[Length, Field(gt=0)] | None = None
     land: Literal["flow", "none", "coastline"] = "flow"
-    coastline: Literal["h", "f", "i", "l", "c"] = "h"  # GSHHG resolution (geographic domains)
+    coastline: Literal["h", "f", "i", "l", "c"] = "f"  # GSHHG resolution (geographic domains)
 
     @property
     def geographic(self) -> bool:

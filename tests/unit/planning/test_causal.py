@@ -3,7 +3,6 @@
 import numpy as np
 
 import oceanreach as orc
-from oceanreach.geo.coastline import close_corner_gaps
 from oceanreach.planning.backtrack import causal
 
 GRID = orc.Grid(x=(0, 1), y=(0, 1), shape=(64, 64))
@@ -37,18 +36,6 @@ def test_a_pocket_reached_too_early_is_raised_out_of():
         nb = P[j:j + 3, i:i + 3].copy()
         nb[1, 1] = np.inf
         assert fixed[j, i] > nb.min()  # no longer a minimum: the gradient leads out
-
-
-def test_cells_joined_only_at_a_corner_are_separated():
-    land = np.zeros((6, 6), dtype=bool)
-    land[2, 2] = land[3, 3] = True  # water (2, 3) and (3, 2) touch only at a corner
-    land[5, 0] = land[4, 1] = True
-    out = close_corner_gaps(land)
-    blocks = np.lib.stride_tricks.sliding_window_view(out, (2, 2))
-    diagonal = (blocks[..., 0, 0] & blocks[..., 1, 1] & ~blocks[..., 0, 1] & ~blocks[..., 1, 0]) | \
-        (blocks[..., 0, 1] & blocks[..., 1, 0] & ~blocks[..., 0, 0] & ~blocks[..., 1, 1])
-    assert not diagonal.any()
-    assert (out & ~land).sum() == 2 and (out >= land).all()  # one water cell closed per gap
 
 
 def test_max_step_caps_the_time_step():

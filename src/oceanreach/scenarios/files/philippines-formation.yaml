@@ -13,7 +13,7 @@ domain:
   lon: [117.0, 130.0]
   lat: [5.0, 18.0]
   resolution: 3 km
-  coastline: h
+  coastline: f
 flow:
   kind: ocean-model
   config: philippines

@@ -12,7 +12,7 @@ domain:
   lon: [117.0, 130.0]
   lat: [5.0, 18.0]
   resolution: 3 km
-  coastline: h                     # GSHHG 'h'; 'f' for the full resolution
+  coastline: f                     # GSHHG full resolution (the truth every route is checked on)
 flow:
   kind: ocean-model
   config: philippines              # 10 km model, 45 days of hourly snapshots; cached
