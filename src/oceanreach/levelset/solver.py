@@ -209,6 +209,8 @@ def reach(
         goal_phi.append(K.bilinear_padded(buffers[0], gx, gy, grid.x[0], grid.y[0], dx, dy, nx, ny,
                                           goal_weights[k]))
     goal_blocks = [_goal_block(grid, gpt) for gpt in goals]
+    # goals in water the grid does not join to the start's are never reached: not waited for
+    enclosed_goals = _enclosed(grid, start, goals)
 
     sampler = FlowSampler(flow, grid, tolerance=settings.flow_tolerance)
     sampler.cover(spans)
@@ -270,9 +272,11 @@ def reach(
         extra_steps = 0
         stop_reason = "t_max"
         while True:
-            if goals and np.isfinite(goal_time).all():
+            if goals and all(np.isfinite(v) or e for v, e in zip(goal_time, enclosed_goals,
+                                                                 strict=True)):
                 if extra_steps >= 40 or all((np.isfinite(arrival[b]) | ~grid.water[b]).all()
-                                            for b in goal_blocks):
+                                            for b, e in zip(goal_blocks, enclosed_goals, strict=True)
+                                            if not e):
                     stop_reason = "goals reached"
                     break
                 extra_steps += 1
@@ -347,12 +351,44 @@ def reach(
     )
     missing = [k for k, v in enumerate(goal_time) if not np.isfinite(v)]
     if missing:
+        enclosed = [k for k in missing if enclosed_goals[k]]
+        if enclosed:
+            pts = ", ".join(f"goals[{k}] = ({goals[k][0]:g}, {goals[k][1]:g})" for k in enclosed)
+            raise UnreachableGoal(f"{pts}: enclosed: the water there is not joined to the start's "
+                                  f"on this grid, and no t_max can reach it{_passages_note(grid, start)}",
+                                  result=result)
         pts = ", ".join(f"goals[{k}] = ({goals[k][0]:g}, {goals[k][1]:g})" for k in missing)
-        why = "the front stopped (enclosed by land or by the current)" if stop_reason == "front stopped" \
-            else f"goal not reachable by t_max = {t_max:g}"
+        why = "the front stopped (enclosed by the current or by obstacles)" \
+            if stop_reason == "front stopped" else f"goal not reachable by t_max = {t_max:g}"
         raise UnreachableGoal(f"{pts}: {why}; a later t_max or a faster vehicle may reach it",
                               result=result)
     return result
+
+
+def _enclosed(grid: Grid, start, goals) -> list[bool]:
+    """For each goal, whether the water it lies in is not joined to the start's on the grid
+    (cell centres linked through open faces): the front can never reach it."""
+    if not goals or not grid.has_land:
+        return [False] * len(goals)
+    from oceanreach.passages import water_components
+
+    labels = water_components(grid)
+    home = labels[grid.cell_of(*start)]
+    return [bool(labels[grid.cell_of(*g)] != home) for g in goals]
+
+
+def _passages_note(grid: Grid, start) -> str:
+    # the passages the grid closes from the start's water, if any: what would open it
+    from oceanreach.passages import closed_passages, water_components
+
+    home = water_components(grid)[grid.cell_of(*start)]
+    found = closed_passages(grid, among=[home])
+    if not found:
+        return ""
+    p = min(found, key=lambda p: p.width)
+    return (f" (the coast's polygons join it through a passage at ({p.x:g}, {p.y:g}) about "
+            f"{p.width:g} wide, narrower than the grid resolves: use cells of at most "
+            f"{p.resolve_with:g})")
 
 
 def _check_obstacles(obstacles, start, goals, t0: float, t_max: float) -> list:

@@ -265,6 +265,10 @@ def _write(problem: Problem, plans: dict, stage: Path, doc, report) -> dict:
     extra = {}
     if geo is not None:
         extra["geographic"] = _geo_outputs(stage, problem, all_routes, blind)
+        for p in extra["geographic"].get("passages", []):
+            report.say(f"passage at {p['at']} is narrower than the grid resolves (about "
+                       f"{p['width_m']:.0f} m of water): the routes do not use it; use "
+                       f"domain.resolution <= {p['resolve_with_m']:.0f} m to let them")
     if plans["blind"]:
         extra["comparison"] = _comparison(plans)
         extra["blind_vehicles"] = [r.summary() for r in plans["blind"]]
@@ -329,6 +333,7 @@ def _geo_outputs(stage: Path, problem: Problem, routes: list, blind: list) -> di
         truth = geo.coastline if geo.coastline.resolution == "f" else Coastline.load(geo.region, "f")
         out["coastline"] = {"resolution": problem.spec.domain.coastline, "checked_against": "f",
                             "credit": LICENCE}
+        out["passages"] = _passages(problem, routes)
     for r in everything:
         (slon, slat), (glon, glat) = (geo.projection.inverse(*r.start), geo.projection.inverse(*r.goal))
         entry = {"name": r.name, "start": format_position(float(slon), float(slat)),
@@ -339,6 +344,23 @@ def _geo_outputs(stage: Path, problem: Problem, routes: list, blind: list) -> di
         if truth is not None:
             entry["on_land_m"] = truth.land_length(r, geo.projection)
         out["routes"].append(entry)
+    return out
+
+
+def _passages(problem: Problem, routes: list) -> list:
+    """The passages the coastline leaves open but the grid closes, from the water the routes
+    start in: where they are, how wide, and the cell size that would resolve them."""
+    from oceanreach.geo import format_position
+    from oceanreach.passages import closed_passages, water_components
+
+    grid, geo = problem.grid, problem.geo
+    labels = water_components(grid)
+    homes = sorted({int(labels[grid.cell_of(*r.start)]) for r in routes})
+    out = []
+    for p in closed_passages(grid, among=homes):
+        lon, lat = geo.projection.inverse(p.x, p.y)
+        out.append({"at": format_position(float(lon), float(lat)), "lonlat": [float(lon), float(lat)],
+                    "width_m": p.width, "resolve_with_m": p.resolve_with})
     return out
 
 
