@@ -31,10 +31,6 @@ class ReachResult:
     obstacles: tuple = ()  # the obstacles the front avoided
     history: object = None  # φ(x, t) snapshots (levelset.history.History) among moving obstacles
     stats: dict = field(default_factory=dict)
-    #: the coast's convex corners (:class:`~oceanreach.levelset.vertices.Corners`) and when the
-    #: front reached each (NaN: never)
-    corners: object = None
-    corner_times: np.ndarray = field(default_factory=lambda: np.zeros(0))
     #: fields derived from ``arrival`` for the backtracking, kept for the next route from the
     #: same solve (:func:`oceanreach.planning.backtrack.backtrack`)
     derived: dict = field(default_factory=dict, repr=False)

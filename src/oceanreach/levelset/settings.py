@@ -56,9 +56,6 @@ class Settings:
         backtrack routes on its zero level instead of on the arrival-time field. None: only
         among moving obstacles, where the reachable set is not monotone in time and the
         arrival-time field no longer tells where the front was.
-    corner_radius : float
-        Cells around each convex corner of the coast that the front reaching the corner starts
-        exactly (see :mod:`oceanreach.levelset.vertices`); 0 starts none.
     max_step : float or None
         Longest time step (time units of the flow), below the CFL step when smaller; None: the
         CFL step alone.
@@ -74,7 +71,6 @@ class Settings:
     flow_tolerance: float = 1e-5
     obstacle_margin: float = 1.0
     keep_levels: bool | None = None
-    corner_radius: float = 3.0
     max_step: float | None = None
 
     def __post_init__(self) -> None:
@@ -100,9 +96,6 @@ class Settings:
         if self.max_step is not None and not (math.isfinite(float(self.max_step))
                                               and float(self.max_step) > 0):
             raise InvalidInput(f"Settings.max_step = {self.max_step!r}: must be None or a time > 0")
-        if not 0.0 <= float(self.corner_radius) <= 12.0:
-            raise InvalidInput(f"Settings.corner_radius = {self.corner_radius!r}: must be in "
-                               "[0, 12] cells")
         if self.keep_levels not in (None, True, False):
             raise InvalidInput(f"Settings.keep_levels = {self.keep_levels!r}: must be None, True or False")
         if not 0.0 < float(self.flow_tolerance) < 1.0:

@@ -24,7 +24,6 @@ from oceanreach.levelset.sampling import FlowSampler
 from oceanreach.levelset.settings import PRESETS, Settings
 from oceanreach.levelset.start import initial_phi, signed_distance, start_front
 from oceanreach.levelset.step import NORMAL_KIND, advance, first_half_step
-from oceanreach.levelset.vertices import band_corners, corner_step, corners_of
 from oceanreach.levelset.walls import blocked_sums, padded_fractions, reach_codes, wall_cells
 
 __all__ = ["check_flow_and_grid", "reach", "resolve_settings"]
@@ -194,11 +193,6 @@ def reach(
     arrival[inside] = disc.arrival(X[inside], Y[inside])
 
     radius = max(settings.normal.stencil, settings.advection.stencil)
-    corners = corners_of(grid, settings.corner_radius * max(dx, dy))
-    c_reached = np.full(corners.count, np.nan)
-    c_prev = np.full(corners.count, np.nan)
-    c_done = np.zeros(corners.count, dtype=bool)
-    NX = nx + 2 * g
     goal_weights = np.array([_usable_corners(grid, gpt) for gpt in goals], dtype=np.bool_).reshape(-1, 4)
     goal_time = [np.nan] * len(goals)
     goal_phi = []
@@ -262,7 +256,6 @@ def reach(
     try:
         band_cells = band_size(spans)
         wall, wall_codes = wall_cells(spans, codes, radius)
-        active = band_corners(spans, NX, corners.cell_ptr, corners.cell_corner, c_done)
         frozen, frozen_info = packed.at(t, inband)
         cur = first_half_step(buffers, 0, spans, dt, F, dx, dy, kind, stage_a, stage_b, frozen,
                               frozen_info, wall, wall_codes, frac, uf, vf)
@@ -296,11 +289,6 @@ def reach(
                                     goal_time, geom, t, dt, dt_next, F, kind, stage_a, stage_b,
                                     carried, carried_vel, frozen, frozen_info, wall, wall_codes,
                                     frac, goal_weights)
-            if active.shape[0]:
-                corner_step(active, corners.xy, corners.fit_ptr, corners.fit_cell, corners.src_ptr,
-                            corners.src_cell, corners.src_d, corners.nb_ptr, corners.nb_corner,
-                            c_reached, c_prev, c_done, level, buffers[cur], arrival, uf, vf, codes,
-                            geom, t, dt, dt_next, F)
             cell_steps += band_cells
             t += dt
             dt = dt_next
@@ -326,7 +314,6 @@ def reach(
                 edges = _band.edge_cells(spans, inband, codes)
                 band_cells = band_size(spans)
                 wall, wall_codes = wall_cells(spans, codes, radius)
-                active = band_corners(spans, NX, corners.cell_ptr, corners.cell_corner, c_done)
                 sampler.cover(spans)
                 rebuilds += 1
 
@@ -338,13 +325,11 @@ def reach(
         grid=grid, flow=flow, start=start, speed=F, t0=t0, t_end=t, arrival=arrival,
         goals=list(goals), goal_times=[float(v) for v in goal_time], disc=disc,
         settings=settings, obstacles=tuple(obstacles), history=history,
-        corners=corners, corner_times=c_reached,
         stats={
             "steps": steps, "rebuilds": rebuilds, "active_cell_steps": cell_steps,
             "flow_samples": sampler.samples, "flow_resamples": sampler.resampled,
             "flow_samples_shared": sampler.shared, "wall_s": wall,
             "stop": stop_reason,
-            "corners": corners.count, "corners_reached": int(np.isfinite(c_reached).sum()),
             "dt_last": float(dt),
             "speed_bound": float(speeds[0]),
         },

@@ -15,10 +15,12 @@ backward in time (classical RK4), and after each step project the point back ont
   the earlier-reached neighbour wherever the two one-sided slopes disagree, so each route follows
   one of the two branches; a goal on a ridge is flagged (``Route.unique = False``);
 * **the coast**: the field is read only from cell centres in sight across the water
-  (:mod:`oceanreach.planning.field`), a step whose chord would cross the coast stops short of
-  it, and where the route comes into reach of a convex corner of the coast that the front
-  reached early enough to have brought it there (:mod:`oceanreach.levelset.vertices`), it runs
-  straight to the corner: the optimal routes into a headland's shadow touch it.
+  (:mod:`oceanreach.planning.field`), and a step whose chord would cross the coast slides along
+  it instead (as a vehicle held off the coast does).
+
+The route is then pulled taut (:mod:`oceanreach.planning.taut`): a straight stretch in the water
+replaces the points between its ends where it is faster, and the route bends round the coast's
+corners as the exact shortest routes do.
 
 The route's times are then those of a vehicle flying its polyline at speed F
 (:func:`oceanreach.planning.fly.fly`): the route is exactly flyable, and its arrival time is its
@@ -32,12 +34,14 @@ import numba as nb
 import numpy as np
 
 from oceanreach.coast import clear_one, first_crossing_edge
+from oceanreach.corners import convex_corners
 from oceanreach.errors import BacktrackFailure
 from oceanreach.levelset.result import ReachResult
 from oceanreach.levelset.start import signed_distance
 from oceanreach.planning.field import axis_gradient, sample
 from oceanreach.planning.fly import fly
 from oceanreach.planning.route import Route
+from oceanreach.planning.taut import pulled_taut
 
 __all__ = ["arrival_gradient", "backtrack"]
 
@@ -238,50 +242,6 @@ def _ridge_branch(result: ReachResult, field, goal, s: float) -> tuple[np.ndarra
     return None, True
 
 
-class _Corners:
-    """The corners of the coast the front reached, for the backtracking: where the route comes
-    within ``reach`` of one that can have brought it there by its time, it runs straight to it."""
-
-    def __init__(self, result: ReachResult, reach: float):
-        c = result.corners
-        times = result.corner_times
-        ok = np.isfinite(times) if c is not None else np.zeros(0, dtype=bool)
-        self.xy = c.xy[ok] if c is not None else np.zeros((0, 2))
-        self.out = c.out[ok] if c is not None else np.zeros((0, 2))
-        self.t = times[ok]
-        self.reach = reach
-        self.used = np.zeros(len(self.t), dtype=bool)
-        self.tree = None
-        if len(self.t):
-            from scipy.spatial import cKDTree
-
-            self.tree = cKDTree(self.xy)
-
-    def source(self, p, t, flow, speed, tol, coast):
-        """``(index, corner point just off the coast, leg time)`` of a corner that explains
-        reaching ``p`` at ``t`` — seen from p, its own time plus the straight leg from it no later
-        than ``t + tol`` — or None (the nearest such corner when several do)."""
-        if self.tree is None:
-            return None
-        best = None
-        for k in sorted(self.tree.query_ball_point(p, self.reach)):
-            if self.used[k]:
-                continue
-            P = self.xy[k] + 1e-3 * self.reach * self.out[k]
-            if not clear_one(P[0], P[1], p[0], p[1], *coast):
-                continue
-            # the leg at constant heading in the current at its middle (as it will be flown),
-            # and holdable there and at both ends (no jump across a shear the leg cannot keep)
-            legs = [_leg(p - P, *flow.velocity_at(q[0], q[1], self.t[k]), speed)
-                    for q in (P, 0.5 * (P + p), p)]
-            leg = legs[1]
-            if np.isfinite(max(legs)) and self.t[k] + leg <= t + tol:
-                d = float(np.hypot(*(p - P)))
-                if best is None or d < best[3]:
-                    best = (k, P, leg, d)
-        return None if best is None else best[:3]
-
-
 def _leg(d, u, v, speed):
     # time of the straight leg d at constant heading in the current (u, v)
     L = float(np.hypot(d[0], d[1]))
@@ -306,6 +266,12 @@ def _flyable(p, q, t, h, vel, speed) -> bool:
     du = (d[0] * u + d[1] * v) / L
     disc = speed * speed - (u * u + v * v) + du * du
     return disc >= 0.0 and du + np.sqrt(disc) > 0.0
+
+
+def _clear_of_obstacles(obstacles, t, xy, cell) -> bool:
+    """Whether the route (times, points) keeps out of every obstacle (sampled every tenth of a
+    cell), as the backtracked route it would replace did (``plan`` checks the route itself)."""
+    return all(ob.clearance_along(t, xy, spacing=0.1 * cell).distance >= 0.0 for ob in obstacles)
 
 
 def _thinned(xy: np.ndarray, durations, spacing: float, holdable, times=None):
@@ -463,6 +429,19 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
                                                                 0.5 * (times[a] + times[b]), 0.0,
                                                                 vel, F), planned)
         t, heading = fly(xy, result.t0, F, flow, name=name, durations=durations, planned=planned)
+        if arrive_at is None:
+            # pulled taut where a straight stretch is faster, if that arrives earlier
+            if "corners" not in result.derived:
+                result.derived["corners"] = convex_corners(grid)
+            taut = pulled_taut(xy, t, flow, F, grid.coast, 0.5 * cell, result.derived["corners"])
+            if len(taut) != len(xy):
+                try:
+                    t2, heading2 = fly(taut, result.t0, F, flow, name=name)
+                except BacktrackFailure:
+                    t2 = None
+                if t2 is not None and t2[-1] < t[-1] and _clear_of_obstacles(result.obstacles, t2,
+                                                                             taut, cell):
+                    xy, t, heading = taut, t2, heading2
         speeds = None
         if arrive_at is not None and t[-1] < arrive_at:
             t, heading, a = _fly_until(xy, result.t0, F, flow, name, durations, arrive_at, planned)
@@ -482,8 +461,6 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
     if n_prev is None:
         n_prev = np.array(goal) - np.array(result.start)
         n_prev = n_prev / max(np.hypot(*n_prev), 1e-300)
-    corners = None if levels else _Corners(result, 2.0 * cell)
-    tol = 0.25 * cell / F  # a corner explains a point this much later than the route's time
     ts, ps = [t], [p.copy()]
     steps = []  # the integrated duration of the step that gave each point after the first
     forced = first
@@ -527,19 +504,6 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
         p = q
         ts.append(t)
         ps.append(p.copy())
-        src = corners.source(p, t, flow, F, tol, (*coast_args, geom)) if corners is not None else None
-        if src is not None:
-            # straight to the corner: the route into its shadow touches it
-            k, P, leg = src
-            corners.used[k] = True
-            d = P - p
-            n_pts = int(np.ceil(np.hypot(*d) / (0.5 * cell)))
-            for m in range(1, n_pts + 1):
-                ts.append(t - leg * m / n_pts)
-                ps.append(p + d * m / n_pts)
-                steps.append(np.nan)
-            t -= leg
-            p = ps[-1].copy()
         n_prev = normal(p, t, n_prev)
     # inside the start front: the characteristic (the exact optimal route) ending there
     # (its end point, on the front, is replaced by the backtracked point at the same time)

@@ -43,9 +43,10 @@ L_GOAL = tangent_arc_tangent(START, GOAL)  # 1.439151 (straight line 1.402284)
 L_SYM = tangent_arc_tangent(START, GOAL_SYM)  # 1.457541 (straight line 1.4)
 
 # Measured (default preset, h = 0.01), in cells of travel: the route's (flown) arrival − L/F
-# +0.101 (GOAL) and +0.587 (GOAL_SYM, on the ridge behind the island, where the route follows one
-# side); the front's arrival − L/F −0.057 and −0.095. Tolerances 1.5×.
-MEASURED = {"goal": 0.101, "sym": 0.587, "front_goal": 0.057, "front_sym": 0.095}
+# +0.079 (GOAL) and +0.205 (GOAL_SYM, on the ridge behind the island, where the route follows one
+# side); the front's arrival − L/F +0.497 and +0.543 (late: the front that creeps round a smooth
+# coast lags). Tolerances 1.5×; neither is ever early.
+MEASURED = {"goal": 0.079, "sym": 0.205, "front_goal": 0.497, "front_sym": 0.543}
 DISC = shapely.Point(*CENTRE).buffer(R, quad_segs=256)
 
 
@@ -73,8 +74,8 @@ def test_arrival_time_is_tangent_arc_tangent_length(solved):
     assert late >= -1e-4 and late_sym >= -1e-4
     assert late <= 1.5 * MEASURED["goal"]
     assert late_sym <= 1.5 * MEASURED["sym"]
-    assert abs(front) <= 1.5 * MEASURED["front_goal"]
-    assert abs(front_sym) <= 1.5 * MEASURED["front_sym"]
+    assert 0.0 <= front <= 1.5 * MEASURED["front_goal"]
+    assert 0.0 <= front_sym <= 1.5 * MEASURED["front_sym"]
     # both far from the straight-line time 1.40, which the island forbids
     assert r.arrival_time - np.linalg.norm(GOAL - START) / F > 3 * grid.dx
 
