@@ -255,10 +255,30 @@ def _hits_in_cell(ax, ay, bx, by, cell, edges, ptr, idx):  # pragma: no cover - 
 
 
 @nb.njit(cache=True)
+def _centre_on_coast(c, cx, cy, edges, ptr, idx):  # pragma: no cover - compiled
+    for q in range(ptr[c], ptr[c + 1]):
+        if _on_edge(cx, cy, edges[idx[q]]):
+            return True
+    return False
+
+
+@nb.njit(cache=True)
+def _in_bucket(e, c, ptr, idx):  # pragma: no cover - compiled
+    for q in range(ptr[c], ptr[c + 1]):
+        if idx[q] == e:
+            return True
+    return False
+
+
+@nb.njit(cache=True)
 def on_land_one(px, py, edges, ptr, idx, land, geom):  # pragma: no cover - compiled
     """Whether a point is on land (or outside the domain): the side of its cell's centre, flipped
     by every edge the segment from the centre to the point crosses. A point on the coast itself
-    is in the water (a route may touch the coast, at a headland's tip or sliding along it)."""
+    is in the water (a route may touch the coast, at a headland's tip or sliding along it).
+
+    A centre that lies on the coast (a polygon's vertex placed on it) has no side to count from;
+    the centre of a neighbouring cell is used instead, counting the edges of both cells' buckets
+    (the segment between them stays in the two cells)."""
     x0, y0, dx, dy = geom[0], geom[1], geom[2], geom[3]
     nx, ny = int(geom[4]), int(geom[5])
     fi = (px - x0) / dx
@@ -267,18 +287,51 @@ def on_land_one(px, py, edges, ptr, idx, land, geom):  # pragma: no cover - comp
         return True
     i = min(int(fi), nx - 1)
     j = min(int(fj), ny - 1)
-    cx = x0 + (i + 0.5) * dx
-    cy = y0 + (j + 0.5) * dy
-    inside = land[j, i]
     c = j * nx + i
     if ptr[c] == ptr[c + 1]:
-        return inside
+        return land[j, i]
     for q in range(ptr[c], ptr[c + 1]):
         if _on_edge(px, py, edges[idx[q]]):
             return False
-    if _hits_in_cell(cx, cy, px, py, c, edges, ptr, idx) % 2 == 1:
-        inside = not inside
-    return inside
+    cx = x0 + (i + 0.5) * dx
+    cy = y0 + (j + 0.5) * dy
+    if not _centre_on_coast(c, cx, cy, edges, ptr, idx):
+        inside = land[j, i]
+        if _hits_in_cell(cx, cy, px, py, c, edges, ptr, idx) % 2 == 1:
+            inside = not inside
+        return inside
+    for k in range(4):
+        jn = j + (0, 0, -1, 1)[k]
+        iN = i + (-1, 1, 0, 0)[k]
+        if not (0 <= jn < ny and 0 <= iN < nx):
+            continue
+        n = jn * nx + iN
+        nxc = x0 + (iN + 0.5) * dx
+        nyc = y0 + (jn + 0.5) * dy
+        if _centre_on_coast(n, nxc, nyc, edges, ptr, idx):
+            continue
+        inside = land[jn, iN]
+        hits = _hits_in_cell(nxc, nyc, px, py, c, edges, ptr, idx)
+        for q in range(ptr[n], ptr[n + 1]):
+            e = idx[q]
+            if not _in_bucket(e, c, ptr, idx) and _crosses(nxc, nyc, px, py, edges[e]):
+                hits += 1
+        return inside if hits % 2 == 0 else not inside
+    return land[j, i]  # pragma: no cover - a centre and its four neighbours all on the coast
+
+
+@nb.njit(cache=True)
+def edge_through(px, py, edges, ptr, idx, geom):  # pragma: no cover - compiled
+    """An edge the point lies on (of its cell's bucket), -1 if none."""
+    x0, y0, dx, dy = geom[0], geom[1], geom[2], geom[3]
+    nx, ny = int(geom[4]), int(geom[5])
+    i = min(max(int((px - x0) / dx), 0), nx - 1)
+    j = min(max(int((py - y0) / dy), 0), ny - 1)
+    c = j * nx + i
+    for q in range(ptr[c], ptr[c + 1]):
+        if _on_edge(px, py, edges[idx[q]]):
+            return idx[q]
+    return -1
 
 
 @nb.njit(cache=True)
@@ -287,17 +340,36 @@ def _on_land_many(x, y, edges, ptr, idx, land, geom, out):  # pragma: no cover -
         out[k] = on_land_one(x[k], y[k], edges, ptr, idx, land, geom)
 
 
+@nb.njit(cache=True, inline="always")
+def _touch(ax, ay, bx, by, px, py):  # pragma: no cover - compiled
+    # where along a → b the point p lies, if it lies on the segment's line within it (else -1)
+    if _orient(ax, ay, bx, by, px, py) != 0.0:
+        return -1.0
+    dx, dy = bx - ax, by - ay
+    n = dx * dx + dy * dy
+    if n == 0.0:
+        return -1.0
+    t = ((px - ax) * dx + (py - ay) * dy) / n
+    return t if 0.0 <= t <= 1.0 else -1.0
+
+
 @nb.njit(cache=True)
-def crosses_coast(ax, ay, bx, by, edges, ptr, idx, geom):  # pragma: no cover - compiled
-    """Whether segment a → b crosses a coast edge (the cells it passes, row by row)."""
+def enters_land(ax, ay, bx, by, edges, ptr, idx, land, geom):  # pragma: no cover - compiled
+    """Whether segment a → b meets the land's interior (the cells it passes, row by row).
+
+    It does where it crosses an edge properly (each strictly on either side of the other's
+    line). Where it only touches the coast — passes through a vertex, runs along an edge, or
+    starts or ends on one — the pieces between the points it touches lie wholly on one side, and
+    the middle of each is tested."""
     x0, y0, dx, dy = geom[0], geom[1], geom[2], geom[3]
     nx, ny = int(geom[4]), int(geom[5])
-    e = np.array([ax, ay, bx, by])
     ylo, yhi = min(ay, by), max(ay, by)
     ey = _EPS * dy
     ex = _EPS * dx
     j0 = max(int(np.floor((ylo - ey - y0) / dy)), 0)
     j1 = min(int(np.floor((yhi + ey - y0) / dy)), ny - 1)
+    touches = [0.0, 1.0]
+    touched = False
     for j in range(j0, j1 + 1):
         s0 = y0 + j * dy - ey
         s1 = y0 + (j + 1) * dy + ey
@@ -316,19 +388,43 @@ def crosses_coast(ax, ay, bx, by, edges, ptr, idx, geom):  # pragma: no cover - 
         for i in range(i0, i1 + 1):
             c = j * nx + i
             for q in range(ptr[c], ptr[c + 1]):
-                if _crosses(e[0], e[1], e[2], e[3], edges[idx[q]]):
+                e = edges[idx[q]]
+                px, py, qx, qy = e[0], e[1], e[2], e[3]
+                o1 = _orient(ax, ay, bx, by, px, py)
+                o2 = _orient(ax, ay, bx, by, qx, qy)
+                o3 = _orient(px, py, qx, qy, ax, ay)
+                o4 = _orient(px, py, qx, qy, bx, by)
+                if ((o1 > 0.0 and o2 < 0.0) or (o1 < 0.0 and o2 > 0.0)) and \
+                        ((o3 > 0.0 and o4 < 0.0) or (o3 < 0.0 and o4 > 0.0)):
                     return True
+                tp = _touch(ax, ay, bx, by, px, py)
+                tq = _touch(ax, ay, bx, by, qx, qy)
+                if tp >= 0.0:
+                    touches.append(tp)
+                if tq >= 0.0:
+                    touches.append(tq)
+                if tp >= 0.0 or tq >= 0.0 or _on_edge(ax, ay, e) or _on_edge(bx, by, e):
+                    touched = True
+    if not touched:
+        return False
+    ts = np.sort(np.array(touches))
+    for k in range(ts.size - 1):
+        if ts[k + 1] > ts[k]:
+            tm = 0.5 * (ts[k] + ts[k + 1])
+            if on_land_one(ax + tm * (bx - ax), ay + tm * (by - ay), edges, ptr, idx, land, geom):
+                return True
     return False
 
 
 @nb.njit(cache=True)
 def clear_one(ax, ay, bx, by, edges, ptr, idx, land, geom):  # pragma: no cover - compiled
-    """Whether the segment a → b lies in the water (ends included)."""
+    """Whether the segment a → b lies in the water (ends included; touching the coast, along
+    an edge or at a vertex, is in the water)."""
     if on_land_one(ax, ay, edges, ptr, idx, land, geom):
         return False
     if on_land_one(bx, by, edges, ptr, idx, land, geom):
         return False
-    return not crosses_coast(ax, ay, bx, by, edges, ptr, idx, geom)
+    return not enters_land(ax, ay, bx, by, edges, ptr, idx, land, geom)
 
 
 @nb.njit(cache=True)

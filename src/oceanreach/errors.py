@@ -33,12 +33,19 @@ class FlowError(PlanningError, ValueError):
 class UnreachableGoal(PlanningError):
     """A goal was not reached by the front before ``t_max``.
 
-    ``result`` holds the forward solve as far as it went (its arrival-time field), or None.
+    ``result`` holds the forward solve as far as it went (its arrival-time field), or None;
+    ``goals`` the indices of the goals not reached, ``enclosed`` those of them in water the grid
+    does not join to the start's, and ``passage`` the narrowest passage the grid closes there
+    (a :class:`~oceanreach.passages.Passage`), or None: what a caller needs to say it again in
+    its user's units.
     """
 
-    def __init__(self, message: str, *, result=None) -> None:
+    def __init__(self, message: str, *, result=None, goals=(), enclosed=(), passage=None) -> None:
         super().__init__(message)
         self.result = result
+        self.goals = tuple(goals)
+        self.enclosed = tuple(enclosed)
+        self.passage = passage
 
 
 class ObstacleViolation(PlanningError):

@@ -166,6 +166,19 @@ class Grid:
         return coast
 
     @property
+    def corners(self) -> tuple[np.ndarray, np.ndarray]:
+        """The coast's convex corners and the unit vectors from each into the water
+        (:func:`oceanreach.corners.convex_corners`), where routes pulled taut may bend. Built
+        once per grid."""
+        corners = self.__dict__.get("_corners")
+        if corners is None:
+            from oceanreach.corners import convex_corners
+
+            corners = convex_corners(self)
+            object.__setattr__(self, "_corners", corners)
+        return corners
+
+    @property
     def _geom(self) -> np.ndarray:
         return np.array([self.x[0], self.y[0], self.dx, self.dy, self.nx, self.ny], dtype=float)
 

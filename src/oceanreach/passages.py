@@ -5,14 +5,15 @@ no pair of cell centres may see each other through it: the front cannot pass, an
 either side is two seas to the planner. That is never decided silently. The water the grid
 joins (cell centres linked by open faces, :class:`~oceanreach.coast.Coast`) is compared with the
 water the polygons join; where one body of the polygons' water holds two of the grid's, the
-passage between them is found on a lattice of a quarter cell (a path through the polygons'
-water from the smaller side's cells to the other's, by breadth-first search with the coast's own
-segment tests) and its narrowest point reported, with the water's width there (twice its
-distance to the coast) and the cell size that would resolve it (two cells across).
+passage between them is found on a lattice of a quarter cell (of the paths through the polygons'
+water from the smaller side's cells to the other's, with the coast's own segment tests, the one
+whose narrowest place is widest) and that narrowest place reported, with the water's width there
+(twice its distance to the coast) and the cell size that would resolve it (two cells across).
 """
 
 from __future__ import annotations
 
+import heapq
 from dataclasses import dataclass
 
 import numba as nb
@@ -21,6 +22,11 @@ import numpy as np
 from oceanreach.coast import clear_one
 
 __all__ = ["Passage", "closed_passages", "water_components"]
+
+#: points a cell across of the finer lattice searched near the smaller side when the quarter
+#: cell lattice finds no way through, and the most points a lattice may have
+FINE = 16
+MAX_LATTICE = 4_000_000
 
 #: grid components smaller than this many cells (a cove the coast's sandbar cuts off) are not
 #: reported as the far side of a passage
@@ -38,15 +44,24 @@ class Passage:
         coordinates.
     width : float
         The water's width there (twice the distance from that point to the coast), in the
-        grid's length unit.
+        grid's length unit; an upper bound when ``at_most`` (a passage too narrow for the
+        finest lattice searched, whose spacing that is).
     sides : (int, int)
         The two components of :func:`water_components` it joins.
+    at_most : bool
+        Whether ``width`` is a bound rather than a measured width.
     """
 
     x: float
     y: float
     width: float
     sides: tuple[int, int]
+    at_most: bool = False
+
+    def describe(self, unit: str = "", digits: int | None = None) -> str:
+        """``"about 750 m wide"`` or ``"less than 190 m wide"``."""
+        w = f"{self.width:g}" if digits is None else f"{self.width:.{digits}f}"
+        return f"{'less than' if self.at_most else 'about'} {w}{unit} wide"
 
     @property
     def resolve_with(self) -> float:
@@ -123,21 +138,25 @@ def _coast_distance(px, py, edges, ptr, idx, geom, reach):  # pragma: no cover -
 
 
 @nb.njit(cache=True)
-def _path(labels, a, b, box, k, edges, ptr, idx, land, geom):  # pragma: no cover - compiled
-    """Breadth-first search on the lattice of ``k`` points a cell across, inside the box of
-    cells ``box = (j0, j1, i0, i1)``, from the points in cells of component ``b`` to one in a
-    cell of component ``a``, each step a segment in the water. Returns the path's points (m, 2)
-    from b's side (empty when there is none within the box)."""
+def _widest(labels, a, b, box, k, edges, ptr, idx, land, geom):  # pragma: no cover - compiled
+    """The widest way through the water from component ``b`` to component ``a``: on the lattice
+    of ``k`` points a cell across, inside the box of cells ``box = (j0, j1, i0, i1)``, each step
+    a segment in the water, the path from a point in a cell of ``b`` to one in a cell of ``a``
+    whose smallest distance to the coast is largest (a bottleneck search: points taken in order
+    of the narrowest place on the best way to them). Returns the path's points (m, 2) from b's
+    side and each point's distance to the coast (empty when there is none within the box)."""
     x0, y0, dx, dy = geom[0], geom[1], geom[2], geom[3]
     j0, j1, i0, i1 = box
     W = (i1 - i0) * k
     H = (j1 - j0) * k
     parent = np.full(W * H, -2, dtype=np.int64)  # -2 unseen, -1 a start
-    queue = np.empty(W * H, dtype=np.int64)
-    head = 0
-    tail = 0
+    best = np.full(W * H, -1.0)  # the widest bottleneck found to each point
+    clear = np.full(W * H, np.nan)  # each point's distance to the coast, when needed
+    done = np.zeros(W * H, dtype=np.bool_)
     fx = dx / k
     fy = dy / k
+    heap = [(0.0, np.int64(0))]
+    heap.pop()
     for q in range(W * H):
         u = q % W
         v = q // W
@@ -145,13 +164,19 @@ def _path(labels, a, b, box, k, edges, ptr, idx, land, geom):  # pragma: no cove
             x = x0 + i0 * dx + (u + 0.5) * fx
             y = y0 + j0 * dy + (v + 0.5) * fy
             if clear_one(x, y, x, y, edges, ptr, idx, land, geom):
+                clear[q] = _coast_distance(x, y, edges, ptr, idx, geom, 2)
+                best[q] = clear[q]
                 parent[q] = -1
-                queue[tail] = q
-                tail += 1
+                heapq.heappush(heap, (-best[q], np.int64(q)))
     goal = -1
-    while head < tail and goal < 0:
-        q = queue[head]
-        head += 1
+    while len(heap) and goal < 0:
+        _, q = heapq.heappop(heap)
+        if done[q]:
+            continue
+        done[q] = True
+        if labels[j0 + (q // W) // k, i0 + (q % W) // k] == a:
+            goal = q
+            break
         u = q % W
         v = q // W
         x = x0 + i0 * dx + (u + 0.5) * fx
@@ -162,34 +187,39 @@ def _path(labels, a, b, box, k, edges, ptr, idx, land, geom):  # pragma: no cove
             if uu < 0 or uu >= W or vv < 0 or vv >= H:
                 continue
             r = vv * W + uu
-            if parent[r] != -2:
+            if done[r]:
                 continue
             xx = x0 + i0 * dx + (uu + 0.5) * fx
             yy = y0 + j0 * dy + (vv + 0.5) * fy
-            if not clear_one(x, y, xx, yy, edges, ptr, idx, land, geom):
+            if np.isnan(clear[r]):
+                if not clear_one(x, y, xx, yy, edges, ptr, idx, land, geom):
+                    continue
+                clear[r] = _coast_distance(xx, yy, edges, ptr, idx, geom, 2)
+            elif not clear_one(x, y, xx, yy, edges, ptr, idx, land, geom):
                 continue
-            parent[r] = q
-            if labels[j0 + vv // k, i0 + uu // k] == a:
-                goal = r
-                break
-            queue[tail] = r
-            tail += 1
+            w = min(best[q], clear[r])
+            if w > best[r]:
+                best[r] = w
+                parent[r] = q
+                heapq.heappush(heap, (-w, np.int64(r)))
     if goal < 0:
-        return np.zeros((0, 2))
+        return np.zeros((0, 2)), np.zeros(0)
     n = 0
     q = goal
     while q >= 0:
         n += 1
         q = parent[q]
     out = np.empty((n, 2))
+    d = np.empty(n)
     q = goal
     m = n - 1
     while q >= 0:
         out[m, 0] = x0 + i0 * dx + (q % W + 0.5) * fx
         out[m, 1] = y0 + j0 * dy + (q // W + 0.5) * fy
+        d[m] = clear[q]
         m -= 1
         q = parent[q]
-    return out
+    return out, d
 
 
 def closed_passages(grid, among=None) -> list[Passage]:
@@ -222,7 +252,7 @@ def closed_passages(grid, among=None) -> list[Passage]:
     body = np.full(n, -1, dtype=np.int64)
     for b, part in enumerate(bodies):
         shapely.prepare(part)
-        hit = shapely.contains_xy(part, px, py) & (body < 0)
+        hit = shapely.intersects_xy(part, px, py) & (body < 0)  # (a centre on the coast is water)
         body[hit] = b
     wanted = range(n) if among is None else sorted(set(int(a) for a in among if a >= 0))
     out = []
@@ -237,7 +267,8 @@ def closed_passages(grid, among=None) -> list[Passage]:
             main = max(members, key=lambda k: sizes[k])
             pairs = [(main, k) for k in members if k != main]
         else:
-            pairs = [(a, k) for a in wanted if a in members for k in members if k != a]
+            pairs = sorted({(min(a, k), max(a, k)) for a in wanted if a in members
+                            for k in members if k != a})
         for a, k in pairs:
             small, large = (k, a) if sizes[k] <= sizes[a] else (a, k)
             passage = _locate(labels, large, small, grid, args)
@@ -247,19 +278,22 @@ def closed_passages(grid, among=None) -> list[Passage]:
 
 
 def _locate(labels, a, b, grid, args, margin: int = 24) -> Passage | None:
-    """The narrowest point of the water between components b and a: on the lattice of a
-    quarter cell inside b's box widened by ``margin`` cells (then the whole grid), else (a
-    passage narrower than a quarter cell) the middle of their closest cells."""
+    """The narrowest point of the widest way through the water between components b and a: on
+    the lattice of a quarter cell inside b's box widened by ``margin`` cells (then the whole
+    grid, then a lattice of ``FINE`` points a cell across in the first box), else (a passage
+    narrower than that lattice sees) the middle of their closest cells, width at most its
+    spacing."""
     from scipy.spatial import cKDTree
 
     jj, ii = np.nonzero(labels == b)
-    geom = grid._geom
-    for widen in (margin, max(grid.nx, grid.ny)):
+    k = 4
+    for widen, k in ((margin, 4), (max(grid.nx, grid.ny), 4), (margin, FINE)):
         box = (max(jj.min() - widen, 0), min(jj.max() + widen + 1, grid.ny),
                max(ii.min() - widen, 0), min(ii.max() + widen + 1, grid.nx))
-        path = _path(labels, a, b, np.array(box, dtype=np.int64), 4, *args)
+        if (box[1] - box[0]) * (box[3] - box[2]) * k * k > MAX_LATTICE:
+            continue
+        path, d = _widest(labels, a, b, np.array(box, dtype=np.int64), k, *args)
         if len(path):
-            d = np.array([_coast_distance(x, y, args[0], args[1], args[2], geom, 2) for x, y in path])
             q = int(np.argmin(d))
             return Passage(x=float(path[q, 0]), y=float(path[q, 1]), width=2.0 * float(d[q]),
                            sides=(int(a), int(b)))
@@ -271,4 +305,5 @@ def _locate(labels, a, b, grid, args, margin: int = 24) -> Passage | None:
     d, idx = cKDTree(A).query(B)
     q = int(np.argmin(d))
     mx, my = 0.5 * (A[idx[q]] + B[q])
-    return Passage(x=float(mx), y=float(my), width=0.25 * min(grid.dx, grid.dy), sides=(int(a), int(b)))
+    return Passage(x=float(mx), y=float(my), width=min(grid.dx, grid.dy) / k, sides=(int(a), int(b)),
+                   at_most=True)

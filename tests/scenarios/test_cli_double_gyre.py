@@ -174,3 +174,27 @@ def test_animation_gif_always_and_mp4_with_ffmpeg(tmp_path):
     with Image.open(out / "routes.gif") as gif:  # both files from the same frames, drawn once
         assert gif.n_frames == 4
     assert not list(out.glob(".*partial*"))
+
+
+def test_the_command_plans_what_orc_plan_plans(tmp_path):
+    """One door: the scenario's grid, flow and vehicle given to ``orc.plan`` give the route the
+    command wrote (to the 10 digits of routes.csv)."""
+    import oceanreach as orc
+    from oceanreach.scenarios.build import build
+    from oceanreach.scenarios.catalogue import load
+
+    out = tmp_path / "door"
+    assert main(["run", "double-gyre-kinematic", "--out", str(out), "--quiet", *SMALL]) == 0
+    spec, _, base = load("double-gyre-kinematic", [s for s in SMALL if s != "--set"])
+    problem = build(spec, base=base)
+    (v,) = spec.vehicles
+    route = orc.plan(problem.flow, problem.grid, start=v.start, goal=v.goal, speed=v.speed,
+                     t0=v.release, t_max=spec.planning.t_max,
+                     settings=orc.Settings.preset(spec.planning.preset))
+    with (out / "routes.csv").open() as fh:
+        rows = list(csv.reader(fh))[1:]
+    written = np.array([[float(x) for x in row[1:5]] for row in rows])
+    assert written.shape == (len(route.t), 4)
+    np.testing.assert_allclose(written[:, 0], route.t, rtol=1e-9, atol=0)
+    np.testing.assert_allclose(written[:, 1:3], route.xy, rtol=1e-9, atol=0)
+    np.testing.assert_allclose(written[:, 3], route.heading, rtol=1e-9, atol=1e-12)

@@ -123,3 +123,49 @@ def test_a_start_on_land_names_the_point(tmp_path, capsys):
     path.write_text(yaml.safe_dump(doc), encoding="utf-8")
     assert main(["run", str(path), "--out", str(tmp_path / "o"), "--quiet"]) == 2
     assert "vehicles[0].start = 9°50.0'N 124°10.0'E: on land" in capsys.readouterr().err
+
+
+def test_a_goal_beyond_a_passage_the_grid_closes_names_it_in_lon_lat(tmp_path, capsys):
+    """San Juanico Strait (Samar–Leyte) is open water in the full-resolution polygons, but less
+    than a kilometre wide: a 3 km grid cannot see through it, so a goal in Carigara Bay is
+    enclosed from a start in San Pedro Bay; the error says where the passage is, how wide, and
+    the resolution that resolves it."""
+    import yaml
+
+    doc = {**OPEN_SEA, "domain": {"lon": [124.6, 125.4], "lat": [10.8, 11.6], "resolution": "3 km"},
+           "vehicles": [{**OPEN_SEA["vehicles"][0], "start": "11°00'N 125°04'E",
+                         "goal": "11°27.5'N 124°46'E"}]}
+    path = tmp_path / "strait.yaml"
+    path.write_text(yaml.safe_dump(doc), encoding="utf-8")
+    assert main(["run", str(path), "--out", str(tmp_path / "o"), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1  # one line, no traceback
+    assert "glider's goal 11°27.5'N 124°46.0'E: in water the grid does not join" in err
+    from oceanreach.geo import parse_position
+
+    where = err.split("through a passage at ")[1].split(" about ")[0]
+    lon, lat = parse_position(where)
+    assert 124.9 < lon < 125.05 and 11.3 < lat < 11.5  # in the strait
+    width = float(err.split(" about ")[1].split(" m wide")[0])
+    assert 20 < width < 1500  # GSHHG f: the strait's narrowest places are 50–200 m wide
+    assert f"use domain.resolution <= {width / 2:.0f} m" in err
+    assert not (tmp_path / "o").exists()
+
+
+def test_a_passage_wide_enough_for_the_grid_is_passed(tmp_path):
+    """The same mission on a 100 m grid goes through San Juanico Strait, off the polygons, at
+    the vehicle's speed."""
+    import yaml
+
+    doc = {**OPEN_SEA, "domain": {"lon": [124.85, 125.1], "lat": [11.15, 11.5], "resolution": "100 m"},
+           "vehicles": [{**OPEN_SEA["vehicles"][0], "start": "11°12'N 125°02'E",
+                         "goal": "11°27.5'N 124°53'E"}],
+           "outputs": {"figure": False, "animation": False}}
+    path = tmp_path / "strait.yaml"
+    path.write_text(yaml.safe_dump(doc), encoding="utf-8")
+    assert main(["run", str(path), "--out", str(tmp_path / "o"), "--quiet"]) == 0
+    s = json.loads((tmp_path / "o" / "summary.json").read_text())
+    (r,) = s["geographic"]["routes"]
+    assert r["on_land_m"] == 0.0
+    (v,) = s["vehicles"]
+    assert v["flight"]["max_speed_ratio"] <= 1.05

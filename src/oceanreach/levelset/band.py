@@ -515,12 +515,13 @@ def through_water(dist, hidden, codes, rlo, rhi, dx, dy, width):
     cells = np.empty((cap, 2), dtype=np.int64)
     size = 0
     dg = np.sqrt(dx * dx + dy * dy)
-    # the hidden cells next to cells with a distance
+    # the hidden cells next to cells with a distance (a cell hidden from one segment may see
+    # another: the straight distance to that one is a path too, and its value a source)
     for J in range(NY):
         for I in range(rlo[J], rhi[J] + 1):
             if not hidden[J, I]:
                 continue
-            best = _neighbour_best(dist, hidden, codes, J, I, dx, dy, dg)
+            best = min(dist[J, I], _neighbour_best(dist, hidden, codes, J, I, dx, dy, dg))
             if best < width:
                 dist[J, I] = best
                 size = _heap_push(keys, cells, size, best, J, I)

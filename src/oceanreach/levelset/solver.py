@@ -338,15 +338,20 @@ def reach(
     if missing:
         enclosed = [k for k in missing if enclosed_goals[k]]
         if enclosed:
+            passage = _closed_passage(grid, start, goals[enclosed[0]])
             pts = ", ".join(f"goals[{k}] = ({goals[k][0]:g}, {goals[k][1]:g})" for k in enclosed)
+            note = "" if passage is None else (
+                f" (the coast's polygons join it through a passage at ({passage.x:g}, {passage.y:g}) "
+                f"{passage.describe()}, narrower than the grid resolves: use cells of at most "
+                f"{passage.resolve_with:g})")
             raise UnreachableGoal(f"{pts}: enclosed: the water there is not joined to the start's "
-                                  f"on this grid, and no t_max can reach it{_passages_note(grid, start)}",
-                                  result=result)
+                                  f"on this grid, and no t_max can reach it{note}",
+                                  result=result, goals=missing, enclosed=enclosed, passage=passage)
         pts = ", ".join(f"goals[{k}] = ({goals[k][0]:g}, {goals[k][1]:g})" for k in missing)
         why = "the front stopped (enclosed by the current or by obstacles)" \
             if stop_reason == "front stopped" else f"goal not reachable by t_max = {t_max:g}"
         raise UnreachableGoal(f"{pts}: {why}; a later t_max or a faster vehicle may reach it",
-                              result=result)
+                              result=result, goals=missing)
     return result
 
 
@@ -362,18 +367,15 @@ def _enclosed(grid: Grid, start, goals) -> list[bool]:
     return [bool(labels[grid.cell_of(*g)] != home) for g in goals]
 
 
-def _passages_note(grid: Grid, start) -> str:
-    # the passages the grid closes from the start's water, if any: what would open it
+def _closed_passage(grid: Grid, start, goal):
+    # the passage the grid closes between the start's water and the goal's (what would open
+    # it), or None when the coast's polygons do not join them either
     from oceanreach.passages import closed_passages, water_components
 
-    home = water_components(grid)[grid.cell_of(*start)]
-    found = closed_passages(grid, among=[home])
-    if not found:
-        return ""
-    p = min(found, key=lambda p: p.width)
-    return (f" (the coast's polygons join it through a passage at ({p.x:g}, {p.y:g}) about "
-            f"{p.width:g} wide, narrower than the grid resolves: use cells of at most "
-            f"{p.resolve_with:g})")
+    labels = water_components(grid)
+    home, there = int(labels[grid.cell_of(*start)]), int(labels[grid.cell_of(*goal)])
+    found = [p for p in closed_passages(grid, among=[home]) if there in p.sides]
+    return found[0] if found else None
 
 
 def _check_obstacles(obstacles, start, goals, t0: float, t_max: float) -> list:

@@ -33,8 +33,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from oceanreach.coast import clear_one, first_crossing_edge
-from oceanreach.corners import convex_corners
+from oceanreach.coast import clear_one, edge_through, first_crossing_edge
 from oceanreach.errors import BacktrackFailure
 from oceanreach.levelset.result import ReachResult
 from oceanreach.levelset.start import signed_distance
@@ -353,14 +352,23 @@ def _chord_cells(p0, p1, geom) -> np.ndarray:
                      for i in range(max(i0, 0), min(i1, nx - 1) + 1)], dtype=np.int64)
 
 
+#: steps in a row without descent after which the route goes on by the cells' centres, and
+#: how many cells it goes so
+STALL = 4
+DESCENT_CELLS = 2
+
+
 def _clip(p0, p1, coast, geom):
     """``p1``, or — when the chord from ``p0`` (in the water) crosses the coast — the motion
-    along the coast: the chord's part along the first edge it crosses (the route slides along
-    the coast as a vehicle held off it does), stopped short of any further crossing."""
+    along the coast: the chord's part along the first edge it crosses (or the edge ``p0`` lies
+    on, when it leaves the coast into the land), stopped short of any further crossing; ``p0``
+    itself when none of that is clear of the land."""
     edges, ptr, idx, land = coast
     if clear_one(p0[0], p0[1], p1[0], p1[1], edges, ptr, idx, land, geom):
         return p1
     f, k = first_crossing_edge(p0[0], p0[1], p1[0], p1[1], edges, ptr, idx, _chord_cells(p0, p1, geom))
+    if k < 0:
+        k = edge_through(p0[0], p0[1], edges, ptr, idx, geom)
     if k >= 0:
         e = edges[k, 2:] - edges[k, :2]
         e = e / np.hypot(*e)
@@ -369,8 +377,61 @@ def _clip(p0, p1, coast, geom):
             return slide
         f2, _ = first_crossing_edge(p0[0], p0[1], slide[0], slide[1], edges, ptr, idx,
                                     _chord_cells(p0, slide, geom))
-        return p0 + max(f2 - 1e-3, 0.0) * (slide - p0)
-    return p0 + max(f - 1e-3, 0.0) * (p1 - p0)
+        q = p0 + max(f2 - 1e-3, 0.0) * (slide - p0)
+    else:
+        q = p0 + max(f - 1e-3, 0.0) * (p1 - p0)
+    return q if clear_one(p0[0], p0[1], q[0], q[1], edges, ptr, idx, land, geom) else p0.copy()
+
+
+def _descent(grid, T, p, cells: int):
+    """From ``p``: the centre of the water cell in reach (the 3 × 3 cells around, seen in a
+    straight line) with the earliest arrival, then on from centre to centre through open faces
+    to the neighbour with the earliest arrival, ``cells`` times or until none is earlier. Returns
+    ``[(centre, T)]`` in order (empty when no centre is in reach)."""
+    coast = grid.coast
+    j, i = grid.cell_of(p[0], p[1])
+    best, best_t = None, np.inf
+    for jj in range(max(j - 1, 0), min(j + 2, grid.ny)):
+        for ii in range(max(i - 1, 0), min(i + 2, grid.nx)):
+            c = np.array([grid.xc[ii], grid.yc[jj]])
+            if np.isfinite(T[jj, ii]) and T[jj, ii] < best_t and coast.clear(p, c)[0]:
+                best, best_t = (jj, ii), float(T[jj, ii])
+    if best is None:
+        return []
+    out = [(np.array([grid.xc[best[1]], grid.yc[best[0]]]), best_t)]
+    j, i = best
+    for _ in range(cells):
+        nxt = None
+        for dj, di, is_open in ((0, -1, coast.open_x[j, i]), (0, 1, coast.open_x[j, i + 1]),
+                                (-1, 0, coast.open_y[j, i]), (1, 0, coast.open_y[j + 1, i])):
+            jj, ii = j + dj, i + di
+            if is_open and np.isfinite(T[jj, ii]) and T[jj, ii] < (best_t if nxt is None else nxt[2]):
+                nxt = (jj, ii, float(T[jj, ii]))
+        if nxt is None:
+            break
+        j, i, best_t = nxt
+        out.append((np.array([grid.xc[i], grid.yc[j]]), best_t))
+    return out
+
+
+def _steer(p, q, coast, geom, time_at, fallback, turn: float = np.radians(15.0)):
+    """The chord p → q turned by the least multiple of ``turn`` to either side that leaves it
+    clear of the coast; of the two sides, the end with the earlier arrival time (the descent
+    the backtracking follows); ``fallback`` when neither side is clear or earlier."""
+    edges, ptr, idx, land = coast
+    d = np.asarray(q) - p
+    best, best_t = fallback, time_at(fallback)
+    for side in (1.0, -1.0):
+        for k in range(1, 12):
+            a = side * k * turn
+            c, s = np.cos(a), np.sin(a)
+            r = p + np.array([c * d[0] - s * d[1], s * d[0] + c * d[1]])
+            if clear_one(p[0], p[1], r[0], r[1], edges, ptr, idx, land, geom):
+                tr = time_at(r)
+                if np.isfinite(tr) and not (tr >= best_t):
+                    best, best_t = r, tr
+                break
+    return best
 
 
 def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "vehicle",
@@ -408,10 +469,15 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
     cell = min(grid.dx, grid.dy)
 
     def vel(p, t):
-        # (an intermediate Runge–Kutta point may stray past a wall: take the wall's current)
+        # (an intermediate Runge–Kutta point may stray past a wall or the coast: the current
+        # at the nearest water)
         x = min(max(p[0], grid.x[0]), grid.x[1])
         y = min(max(p[1], grid.y[0]), grid.y[1])
-        return np.array(flow.velocity_at(x, y, t))
+        out = np.array(flow.velocity_at(x, y, t))
+        if not np.isfinite(out).all():
+            x, y = into_water_many(grid, np.array([[x, y]]))[0]
+            out = np.array(flow.velocity_at(x, y, t))
+        return out
 
     def normal(p, s, fallback):
         _, ax, ay = field(p[0], p[1], s)
@@ -431,9 +497,7 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
         t, heading = fly(xy, result.t0, F, flow, name=name, durations=durations, planned=planned)
         if arrive_at is None:
             # pulled taut where a straight stretch is faster, if that arrives earlier
-            if "corners" not in result.derived:
-                result.derived["corners"] = convex_corners(grid)
-            taut = pulled_taut(xy, t, flow, F, grid.coast, 0.5 * cell, result.derived["corners"])
+            taut = pulled_taut(xy, t, flow, F, grid.coast, 0.5 * cell, grid.corners)
             if len(taut) != len(xy):
                 try:
                     t2, heading2 = fly(taut, result.t0, F, flow, name=name)
@@ -464,6 +528,8 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
     ts, ps = [t], [p.copy()]
     steps = []  # the integrated duration of the step that gave each point after the first
     forced = first
+    stalled = 0  # steps in a row on which the field did not descend
+    T_field = None if levels else field.field.args[0]
     while t > t_disc + 1e-9 * step:
         h = min(step, t - t_disc)  # the last step lands on the start front's time
 
@@ -481,7 +547,13 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
         t_before = t
         if result.obstacles:
             q = _out_of_obstacles(result.obstacles, q, t, 0.5 * cell)
+        wanted = q
         q = _clip(p, q, coast_args, geom)
+        if np.hypot(*(q - p)) < 0.25 * np.hypot(*(wanted - p)):
+            # the coast stops the step almost at once (at a headland's tip the field's direction
+            # may point through the land): turned towards either side until it is clear, the
+            # side that reaches the earlier time
+            q = _steer(p, wanted, coast_args, geom, lambda x, t=t: field(x[0], x[1], t)[0], q)
         if not _flyable(p, q, t_before, h, vel, F):
             # a correction that the vehicle could not follow (in a current far stronger than
             # it, the ground directions it can hold are a narrow cone): the motion as integrated
@@ -499,11 +571,31 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
             Tq = t - h + phi / rate if np.isfinite(phi) and rate > 0 else np.nan
         else:
             Tq = field(q[0], q[1], t)[0]
+        stalled = stalled + 1 if not (Tq < t - 0.1 * h) else 0
         t = min(float(Tq), t - 0.1 * h) if np.isfinite(Tq) else t - h
         t = max(t, t_disc)
         p = q
         ts.append(t)
         ps.append(p.copy())
+        if stalled >= STALL and not levels:
+            # the field read at the point no longer descends (between islets a cell apart the
+            # cells around a point may hold times the front brought from either side; a slot
+            # between the coast and a sandbar narrower than a cell can hold the route): on to
+            # the water cells' centres that the front came from, through open faces, from the
+            # latest point of the route that sees one (the points after it are dropped)
+            for back in range(len(ps) - 1, max(len(ps) - 1 - 4 * STALL, 0) - 1, -1):
+                path = _descent(grid, T_field, ps[back], DESCENT_CELLS)
+                if path:
+                    del ps[back + 1:], ts[back + 1:], steps[back:]
+                    t = ts[-1]
+                    for c, tc in path:
+                        t = max(min(tc, t - 0.1 * h), t_disc)
+                        ts.append(t)
+                        ps.append(c.copy())
+                        steps.append(np.nan)
+                    p = ps[-1].copy()
+                    break
+            stalled = 0
         n_prev = normal(p, t, n_prev)
     # inside the start front: the characteristic (the exact optimal route) ending there
     # (its end point, on the front, is replaced by the backtracked point at the same time)

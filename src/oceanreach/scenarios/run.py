@@ -152,6 +152,34 @@ def run(spec: S.Spec, out, *, doc: dict | None = None, base: Path | None = None,
 
 # ---- planning -----------------------------------------------------------------------------
 
+def _unreached(problem: Problem, vs: list, who: str, exc: UnreachableGoal) -> str:
+    """The solve's UnreachableGoal said again for the scenario: in a geographic run, vehicles by
+    name, goals in lon/lat, passages in metres and t_max in days."""
+    geo = problem.geo
+    if geo is None or not exc.goals:
+        return (f"vehicles {who}: {exc} (planning.t_max, or the end of the currents, limits the "
+                "mission)")
+    from oceanreach.geo import format_position
+
+    def goal(k):
+        lon, lat = geo.projection.inverse(*vs[k].goal)
+        return f"{vs[k].name}'s goal {format_position(float(lon), float(lat))}"
+
+    if exc.enclosed:
+        msg = (", ".join(goal(k) for k in exc.enclosed) + ": in water the grid does not join to "
+               "the start's, so no t_max reaches it")
+        p = exc.passage
+        if p is not None:
+            lon, lat = geo.projection.inverse(p.x, p.y)
+            msg += (f"; the coastline joins them through a passage at "
+                    f"{format_position(float(lon), float(lat))} {p.describe(' m', 0)}, narrower "
+                    f"than the grid resolves: use domain.resolution <= {p.resolve_with:.0f} m")
+        return msg
+    t_max = problem.spec.planning.t_max
+    when = "" if t_max is None else f" by planning.t_max = {t_max / 86400.0:g} days"
+    return (", ".join(goal(k) for k in exc.goals) + f": not reached{when}; a later t_max, a "
+            "faster vehicle or currents that last longer may reach it")
+
 def _plan(problem: Problem, report) -> dict:
     spec, grid, flow, obs = problem.spec, problem.grid, problem.flow, problem.obstacles
     p = spec.planning
@@ -171,8 +199,8 @@ def _plan(problem: Problem, report) -> dict:
             routes = plan_many(flow, grid, obstacles=obs, progress=report.front(
                 f"front for {who}" + (" among obstacles" if obs else "")), **common)
         except UnreachableGoal as exc:
-            raise UnreachableGoal(f"vehicles {who}: {exc} (planning.t_max, or the end of the "
-                                  "currents, limits the mission)", result=exc.result) from None
+            raise UnreachableGoal(_unreached(problem, vs, who, exc), result=exc.result, goals=exc.goals,
+                                  enclosed=exc.enclosed, passage=exc.passage) from None
         unreached += [v.name for v, r in zip(vs, routes, strict=True) if r is None]
         if p.compare_blind:
             # backtracked as the routes among the obstacles are (on the kept level sets when
@@ -266,9 +294,10 @@ def _write(problem: Problem, plans: dict, stage: Path, doc, report) -> dict:
     if geo is not None:
         extra["geographic"] = _geo_outputs(stage, problem, all_routes, blind)
         for p in extra["geographic"].get("passages", []):
-            report.say(f"passage at {p['at']} is narrower than the grid resolves (about "
-                       f"{p['width_m']:.0f} m of water): the routes do not use it; use "
-                       f"domain.resolution <= {p['resolve_with_m']:.0f} m to let them")
+            report.say(f"passage at {p['at']} is narrower than the grid resolves "
+                       f"({'less than' if p['width_at_most'] else 'about'} {p['width_m']:.0f} m "
+                       f"of water): the routes do not use it; use domain.resolution <= "
+                       f"{p['resolve_with_m']:.0f} m to let them")
     if plans["blind"]:
         extra["comparison"] = _comparison(plans)
         extra["blind_vehicles"] = [r.summary() for r in plans["blind"]]
@@ -360,7 +389,7 @@ def _passages(problem: Problem, routes: list) -> list:
     for p in closed_passages(grid, among=homes):
         lon, lat = geo.projection.inverse(p.x, p.y)
         out.append({"at": format_position(float(lon), float(lat)), "lonlat": [float(lon), float(lat)],
-                    "width_m": p.width, "resolve_with_m": p.resolve_with})
+                    "width_m": p.width, "width_at_most": p.at_most, "resolve_with_m": p.resolve_with})
     return out
 
 

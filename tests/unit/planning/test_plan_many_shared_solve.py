@@ -64,8 +64,8 @@ def test_routes_of_one_solve_share_its_backtracking_field(shared_and_single):
 
     shared, _ = shared_and_single
     res = shared[0].info["reach"]
-    # the causal field, and the coast's corners the routes are pulled taut round
-    assert list(res.derived) == [("causal", F + FLOW.max_speed(res.t0, res.t_end)), "corners"]
+    # the causal field (the coast's corners belong to the grid: Grid.corners)
+    assert list(res.derived) == [("causal", F + FLOW.max_speed(res.t0, res.t_end))]
     for route in shared:
         fresh = replace(res, derived={})
         again = backtrack(fresh, route.goal, route.info["front_arrival"])
