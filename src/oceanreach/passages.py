@@ -21,7 +21,7 @@ import numpy as np
 
 from oceanreach.coast import clear_one
 
-__all__ = ["Passage", "closed_passages", "water_components"]
+__all__ = ["Passage", "closed_passages", "components_at", "water_components"]
 
 #: points a cell across of the finer lattice searched near the smaller side when the quarter
 #: cell lattice finds no way through, and the most points a lattice may have
@@ -115,6 +115,23 @@ def water_components(grid) -> np.ndarray:
     coast = grid.coast
     labels, _ = _label(coast.land, coast.open_x, coast.open_y)
     return labels
+
+
+def components_at(grid, labels: np.ndarray, point) -> frozenset:
+    """The components of ``labels`` (:func:`water_components`) a point in the water belongs
+    to: its cell's, or, when that cell's centre is on land (the point lies between the coast and
+    the centres around it), those of the water centres of the 3 × 3 cells around it that it
+    sees across the water. Empty for a point that sees none."""
+    j, i = grid.cell_of(*point)
+    if labels[j, i] >= 0:
+        return frozenset([int(labels[j, i])])
+    out = set()
+    for jj in range(max(j - 1, 0), min(j + 2, grid.ny)):
+        for ii in range(max(i - 1, 0), min(i + 2, grid.nx)):
+            if labels[jj, ii] >= 0 and grid.coast.clear(np.asarray(point, dtype=float),
+                                                        np.array([grid.xc[ii], grid.yc[jj]]))[0]:
+                out.add(int(labels[jj, ii]))
+    return frozenset(out)
 
 
 @nb.njit(cache=True)

@@ -118,7 +118,7 @@ def run_pairs(flow, grid, starts, goals_of, speed: float, *, t0: float = 0.0, t_
     goal's) and check every route. Any exception other than a PlanningError propagates (it is
     a bug). A goal the front did not reach counts as ``enclosed`` when the grid's water there
     is not joined to the start's, else as ``unreached``."""
-    from oceanreach.passages import water_components
+    from oceanreach.passages import components_at, water_components
     from oceanreach.planning.backtrack import backtrack
 
     land = grid.geometry
@@ -150,10 +150,10 @@ def run_pairs(flow, grid, starts, goals_of, speed: float, *, t0: float = 0.0, t_
             error(type(exc).__name__, str(exc), len(goals))
             tally.wall += time.perf_counter() - t
             continue
-        home = labels[grid.cell_of(*start)]
+        home = components_at(grid, labels, start)
         for goal, t_arr in zip(result.goals, result.goal_times, strict=True):
             if not np.isfinite(t_arr):
-                key = "enclosed" if labels[grid.cell_of(*goal)] != home else "unreached"
+                key = "enclosed" if not (components_at(grid, labels, goal) & home) else "unreached"
                 tally.errors[key] = tally.errors.get(key, 0) + 1
                 continue
             try:

@@ -309,6 +309,13 @@ class GriddedFlow(Flow):
         self._same_mask: dict[int, bool] = {}
         self._last_bound = None  # (t0 range, t1 range, bound) of the latest max_speed
 
+    def scaled(self, factor: float) -> GriddedFlow:
+        """The same flow with both components multiplied by ``factor`` (lazily when the data
+        are): a current known to a relative accuracy, for sensitivity studies."""
+        n = self._names
+        ds = xr.Dataset({n["u"]: self._u * float(factor), n["v"]: self._v * float(factor)})
+        return GriddedFlow(ds, **n)
+
     @staticmethod
     def _coord(ds, name, what):
         if name not in ds.coords or ds.coords[name].dims != (name,):

@@ -40,7 +40,7 @@ from oceanreach.formation.tracks import disc_tracks, field_tracks
 from oceanreach.grid import Grid
 from oceanreach.levelset.solver import check_flow_and_grid, reach, resolve_settings
 from oceanreach.levelset.start import StartFront, _rays, start_front
-from oceanreach.planning.backtrack import backtrack
+from oceanreach.planning.backtrack import backtrack, first_arrival
 from oceanreach.planning.plan import check_clearance, plan
 from oceanreach.planning.route import Route
 
@@ -158,6 +158,33 @@ def _subgrid(grid: Grid, centre, radius: float) -> Grid:
                 land=land)
 
 
+def _sees(grid, arrival: np.ndarray, pts: np.ndarray, reached: bool) -> np.ndarray:
+    """Which points see, across the water, a cell centre of the four around them that the front
+    reached (``reached``), or a water centre it did not reach (not ``reached``)."""
+    fi = (pts[:, 0] - grid.x[0]) / grid.dx - 0.5
+    fj = (pts[:, 1] - grid.y[0]) / grid.dy - 0.5
+    i0, j0 = np.floor(fi).astype(int), np.floor(fj).astype(int)
+    seen = np.zeros(len(pts), dtype=bool)
+    for dj in (0, 1):
+        for di in (0, 1):
+            i = np.clip(i0 + di, 0, grid.nx - 1)
+            j = np.clip(j0 + dj, 0, grid.ny - 1)
+            known = np.isfinite(arrival[j, i])
+            which = (known if reached else ~known & ~grid.coast.land[j, i]) & ~seen
+            if which.any():
+                centres = np.stack([grid.xc[i[which]], grid.yc[j[which]]], 1)
+                seen[np.flatnonzero(which)] = grid.coast.clear(pts[which], centres)
+    return seen
+
+
+def _in_sight_of_the_front(grid, arrival: np.ndarray, pts: np.ndarray) -> np.ndarray:
+    """Which points see, across the water, a cell centre of the four around them that the front
+    reached: the others lie where the level set's zero contour runs past the front's cells (in
+    a cove behind a headland thinner than a cell, φ carried across the coast), places no route
+    of the solve leads to (the backtracking reads the field from such centres only)."""
+    return _sees(grid, arrival, pts, reached=True)
+
+
 class _Front:
     """A follower's short-term front from ``y`` at ``t0`` to ``t1`` and its optimal segments."""
 
@@ -204,6 +231,7 @@ class _Front:
         pts = np.vstack(pts) if pts else np.zeros((0, 2))
         if pts.shape[0]:
             pts = pts[~sub.dry(pts[:, 0], pts[:, 1])]
+            pts = pts[_in_sight_of_the_front(sub, self.result.arrival, pts)]
         self.points = pts
 
     def _wet_rays(self, grid, pts: np.ndarray) -> np.ndarray:
@@ -225,7 +253,17 @@ class _Front:
             t, xy, heading = self.disc.track(z)
             return Route(t=t, xy=xy, heading=heading, speed=self.disc.speed, start=tuple(xy[0]),
                          goal=tuple(map(float, z)), t0=self.t0, arrival_time=self.t1, name=name)
-        return backtrack(self.result, tuple(map(float, z)), self.t1, name=name, arrive_at=self.t1)
+        # a point the front reached well before t1 and left behind (on the coast, where the
+        # reachable set has stopped growing: no water around it still unreached) is backtracked
+        # from when it was reached, and waited at
+        grid = self.result.grid
+        t = first_arrival(self.result, z)
+        cell = min(grid.dx, grid.dy)
+        behind = not _sees(grid, self.result.arrival, np.asarray(z, dtype=float)[None], reached=False)[0]
+        t = t if behind and np.isfinite(t) and t < self.t1 - cell / self.result.speed else self.t1
+        # (on the kept level sets only among obstacles: here they were kept for the contour)
+        return backtrack(self.result, tuple(map(float, z)), t, name=name, arrive_at=self.t1,
+                         levels=bool(self.result.obstacles))
 
 
 class _Fronts:

@@ -360,21 +360,21 @@ def _enclosed(grid: Grid, start, goals) -> list[bool]:
     (cell centres linked through open faces): the front can never reach it."""
     if not goals or not grid.has_land:
         return [False] * len(goals)
-    from oceanreach.passages import water_components
+    from oceanreach.passages import components_at, water_components
 
     labels = water_components(grid)
-    home = labels[grid.cell_of(*start)]
-    return [bool(labels[grid.cell_of(*g)] != home) for g in goals]
+    home = components_at(grid, labels, start)
+    return [not (components_at(grid, labels, g) & home) for g in goals]
 
 
 def _closed_passage(grid: Grid, start, goal):
     # the passage the grid closes between the start's water and the goal's (what would open
     # it), or None when the coast's polygons do not join them either
-    from oceanreach.passages import closed_passages, water_components
+    from oceanreach.passages import closed_passages, components_at, water_components
 
     labels = water_components(grid)
-    home, there = int(labels[grid.cell_of(*start)]), int(labels[grid.cell_of(*goal)])
-    found = [p for p in closed_passages(grid, among=[home]) if there in p.sides]
+    home, there = components_at(grid, labels, start), components_at(grid, labels, goal)
+    found = [p for p in closed_passages(grid, among=sorted(home)) if set(p.sides) & there]
     return found[0] if found else None
 
 

@@ -42,7 +42,7 @@ from oceanreach.planning.fly import fly
 from oceanreach.planning.route import Route
 from oceanreach.planning.taut import pulled_taut
 
-__all__ = ["arrival_gradient", "backtrack"]
+__all__ = ["arrival_gradient", "backtrack", "first_arrival"]
 
 #: cells between the backtracked point at the start front's time and that front beyond which
 #: the route is lost (BacktrackFailure)
@@ -53,6 +53,14 @@ MAX_GAP = 2.0
 def arrival_gradient(result: ReachResult) -> tuple[np.ndarray, np.ndarray]:
     """``∇T`` at the cell centres, shapes (ny, nx); NaN where T is unknown."""
     return axis_gradient(result.arrival, result.grid)
+
+
+def first_arrival(result: ReachResult, point) -> float:
+    """The time the front first reached ``point``: the arrival-time field read as the
+    backtracking reads it (from the reached cell centres in sight across the water); NaN where
+    it sees none."""
+    gx, gy = arrival_gradient(result)
+    return float(_Field(result.grid, result.arrival, gx, gy)(*map(float, point))[0])
 
 
 def into_water_many(grid, p: np.ndarray) -> np.ndarray:
@@ -435,7 +443,8 @@ def _steer(p, q, coast, geom, time_at, fallback, turn: float = np.radians(15.0))
 
 
 def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "vehicle",
-              step: float | None = None, arrive_at: float | None = None) -> Route:
+              step: float | None = None, arrive_at: float | None = None,
+              levels: bool | None = None) -> Route:
     """The time-optimal route from ``result.start`` to ``goal`` (Eq. 8), flown at the vehicle's
     speed (its times and headings those of a vehicle holding it, its arrival time its own).
 
@@ -443,13 +452,17 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
     time, when the group is to be there together): the route is then flown at the one fraction
     of the speed that arrives then (``Route.speeds``; at full speed, and at most a little later,
     when even that is not enough: the solve's accuracy).
+
+    ``levels``: backtrack on the level sets φ(x, t) the solve kept (Eq. 8 as written; needed
+    where moving obstacles make the reachable set non-monotone) rather than on the arrival-time
+    field; default: when the solve kept them.
     """
     grid, flow, F, disc = result.grid, result.flow, result.speed, result.disc
     coast = grid.coast
     geom = grid._geom
     coast_args = (coast.edges, coast.ptr, coast.idx, coast.land)
     # on the kept level sets when the solve kept them (among moving obstacles, or asked)
-    levels = result.history is not None
+    levels = result.history is not None if levels is None else bool(levels) and result.history is not None
     if levels:
         field = _Levels(grid, result.history)
     t_disc = disc.t0 + disc.tau
@@ -497,7 +510,8 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
         t, heading = fly(xy, result.t0, F, flow, name=name, durations=durations, planned=planned)
         if arrive_at is None:
             # pulled taut where a straight stretch is faster, if that arrives earlier
-            taut = pulled_taut(xy, t, flow, F, grid.coast, 0.5 * cell, grid.corners)
+            taut = pulled_taut(xy, t, flow, F, grid.coast, 0.5 * cell, grid.corners,
+                               duration=step)
             if len(taut) != len(xy):
                 try:
                     t2, heading2 = fly(taut, result.t0, F, flow, name=name)
@@ -529,7 +543,8 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
     steps = []  # the integrated duration of the step that gave each point after the first
     forced = first
     stalled = 0  # steps in a row on which the field did not descend
-    T_field = None if levels else field.field.args[0]
+    # (the field a stalled route descends: the first arrivals when on the kept level sets)
+    T_field = result.arrival if levels else field.field.args[0]
     while t > t_disc + 1e-9 * step:
         h = min(step, t - t_disc)  # the last step lands on the start front's time
 
@@ -577,7 +592,7 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
         p = q
         ts.append(t)
         ps.append(p.copy())
-        if stalled >= STALL and not levels:
+        if stalled >= STALL:
             # the field read at the point no longer descends (between islets a cell apart the
             # cells around a point may hold times the front brought from either side; a slot
             # between the coast and a sandbar narrower than a cell can hold the route): on to
@@ -593,6 +608,8 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
                         ts.append(t)
                         ps.append(c.copy())
                         steps.append(np.nan)
+                        if t <= t_disc:  # at the start front's time: joined to it from here
+                            break
                     p = ps[-1].copy()
                     break
             stalled = 0

@@ -25,6 +25,10 @@ from oceanreach.errors import BacktrackFailure
 
 __all__ = ["TOLERANCE", "flight_check", "fly", "implied_speed_ratio"]
 
+#: at most this many evaluations of the current at a stretch's middle, each at the time the
+#: previous one puts the vehicle there
+MIDDLE_ITERATIONS = 6
+
 #: the largest speed through the water, as a multiple of the vehicle's, that a stretch at the edge
 #: of the directions it can hold may need (the bound the routes are checked against)
 TOLERANCE = 1.05
@@ -90,9 +94,16 @@ def fly(xy: np.ndarray, t_start: float, speed, flow, *, name: str = "route", dur
         mid = 0.5 * (a + b)
         u, v = flow.velocity_at(a[0], a[1], t[k])
         s, h = _ground(d, u, v, F)
-        if np.isfinite(s):  # the current at the middle, at the middle time
+        for _ in range(MIDDLE_ITERATIONS):
+            # the current at the middle, at the time the vehicle passes it (a fixed point: the
+            # time depends on the ground speed the current there gives)
+            if not np.isfinite(s):
+                break
+            s_before = s
             u, v = flow.velocity_at(mid[0], mid[1], t[k] + 0.5 * L / s)
             s, h = _ground(d, u, v, F)
+            if abs(s - s_before) <= 1e-12 * s:
+                break
         dur = np.nan
         if not np.isfinite(s) and durations is not None and np.isfinite(durations[k]) \
                 and durations[k] > 0:
@@ -122,11 +133,29 @@ def fly(xy: np.ndarray, t_start: float, speed, flow, *, name: str = "route", dur
 def implied_speed_ratio(t: np.ndarray, xy: np.ndarray, flow, speed, stretch: float) -> float:
     """The largest speed through the water, as a multiple of ``speed`` (a number, or a function
     of time: the speed scheduled at the stretch's start), that the route's own times imply over
-    any stretch of at least ``stretch`` (length) along it: ground velocity over the stretch
-    minus the current at its middle (the middle point, the middle time)."""
+    any stretch of at least ``stretch`` (length) along it: the ground displacement over the
+    stretch minus the water's own displacement under the vehicle (the current integrated along
+    the route, Simpson's rule on each straight leg between two points), over its duration.
+
+    For a route flown at its speed this is at most 1 (the mean of vectors of length F is no
+    longer than F) up to the quadrature's error. (The current at the stretch's middle alone,
+    instead of along it, misjudges stretches that take hours in a tide: a stretch of a 3 km
+    cell taking 4.4 h through Surigao Strait reads 1.26 F that way and 0.96 F along the route.)"""
     t = np.asarray(t, dtype=float)
     xy = np.asarray(xy, dtype=float)
+    if len(t) < 2:
+        return 0.0
     speed_at = speed if callable(speed) else (lambda _t, s=float(speed): s)
+    if np.any(np.diff(t) <= 0):
+        return float("inf")
+    # the water's displacement under the vehicle on each leg, and summed from the start
+    ends = np.array([flow.velocity_at(x, y, tt) for (x, y), tt in zip(xy, t, strict=True)], dtype=float)
+    mid_xy = 0.5 * (xy[1:] + xy[:-1])
+    mid_t = 0.5 * (t[1:] + t[:-1])
+    mids = np.array([flow.velocity_at(x, y, tt) for (x, y), tt in zip(mid_xy, mid_t, strict=True)],
+                    dtype=float)
+    legs = np.diff(t)[:, None] * (ends[:-1] + 4.0 * mids + ends[1:]) / 6.0
+    water = np.concatenate([np.zeros((1, 2)), np.cumsum(legs, axis=0)])
     s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(xy, axis=0).T))])
     worst = 0.0
     j = 0
@@ -136,14 +165,11 @@ def implied_speed_ratio(t: np.ndarray, xy: np.ndarray, flow, speed, stretch: flo
             j += 1
         if j >= len(t):
             break
-        dt = t[j] - t[i]
-        if dt <= 0:
+        through = (xy[j] - xy[i] - (water[j] - water[i])) / (t[j] - t[i])
+        ratio = float(np.hypot(*through)) / float(speed_at(t[i]))
+        if not np.isfinite(ratio):  # (no current known under the route: not flyable as far as known)
             return float("inf")
-        tm = 0.5 * (t[i] + t[j])
-        pm = 0.5 * (xy[i] + xy[j])
-        u, v = flow.velocity_at(pm[0], pm[1], tm)
-        g = (xy[j] - xy[i]) / dt
-        worst = max(worst, float(np.hypot(g[0] - u, g[1] - v)) / float(speed_at(t[i])))
+        worst = max(worst, ratio)
     return worst
 
 

@@ -34,12 +34,14 @@ def _legs(a: np.ndarray, b: np.ndarray, u: np.ndarray, v: np.ndarray, speed: flo
 
 
 def pulled_taut(xy: np.ndarray, t: np.ndarray, flow, speed: float, coast, spacing: float,
-                corners=None, window: int = 256) -> np.ndarray:
+                corners=None, window: int = 256, duration: float | None = None) -> np.ndarray:
     """The polyline with every run of points that a faster straight stretch in the water can
     replace so replaced (greedily from the start, each stretch at most ``window`` points long),
     its bends moved onto the coast's convex corners (``corners = (xy, out)``, see
     :func:`oceanreach.corners.convex_corners`) within ``4 × spacing`` where that is faster, the
-    new stretches cut in pieces of about ``spacing``. ``t`` are the route's flown times;
+    new stretches cut in pieces of about ``spacing`` and, when given, of at most about
+    ``duration`` (each piece is flown at one heading: in a current that turns with the tide, a
+    piece must be short in time as well as in length). ``t`` are the route's flown times;
     ``coast`` the grid's :class:`~oceanreach.coast.Coast`."""
     xy = np.asarray(xy, dtype=float)
     t = np.asarray(t, dtype=float)
@@ -52,8 +54,10 @@ def pulled_taut(xy: np.ndarray, t: np.ndarray, flow, speed: float, coast, spacin
         again = _straightened(pts, ts, flow, speed, coast, window)
         pts, ts = pts[again], ts[again]
     out = [pts[0]]
-    for a, b in itertools.pairwise(pts):
+    for (a, b), dt in zip(itertools.pairwise(pts), np.diff(ts), strict=True):
         m = max(int(np.ceil(np.hypot(*(b - a)) / spacing)), 1)
+        if duration is not None and np.isfinite(dt):
+            m = max(m, int(np.ceil(dt / duration)))
         out += [a + (b - a) * k / m for k in range(1, m)]
         out.append(b)
     return np.array(out)

@@ -380,11 +380,11 @@ def _passages(problem: Problem, routes: list) -> list:
     """The passages the coastline leaves open but the grid closes, from the water the routes
     start in: where they are, how wide, and the cell size that would resolve them."""
     from oceanreach.geo import format_position
-    from oceanreach.passages import closed_passages, water_components
+    from oceanreach.passages import closed_passages, components_at, water_components
 
     grid, geo = problem.grid, problem.geo
     labels = water_components(grid)
-    homes = sorted({int(labels[grid.cell_of(*r.start)]) for r in routes})
+    homes = sorted(set().union(*(components_at(grid, labels, r.start) for r in routes)))
     out = []
     for p in closed_passages(grid, among=homes):
         lon, lat = geo.projection.inverse(p.x, p.y)

@@ -440,3 +440,21 @@ def test_max_speed_of_successive_windows_is_that_of_a_fresh_flow():
     for t0 in t0s:
         for t1 in (t0, t0 + 0.5, t0 + 3.0, t0 + 12.0, *T[T >= t0]):
             assert flow.max_speed(t0, t1) == GriddedFlow(ds).max_speed(t0, t1), (t0, t1)
+
+
+def test_scaled_multiplies_both_components_and_keeps_the_rest():
+    ds = make_ds()
+    u = ds["u"].values.copy()
+    u[:, 1, 2] = np.nan  # land stays land
+    flow = GriddedFlow(ds.assign(u=(ds["u"].dims, u)))
+    twice = flow.scaled(2.0)
+    rng = np.random.default_rng(5)
+    x, y = random_points(rng)
+    x[0], y[0] = X[2], Y[1]  # on the land node
+    for t in (0.0, 12.5, 40.0):
+        (u, v), (u2, v2) = flow.velocity(x, y, t), twice.velocity(x, y, t)
+        np.testing.assert_array_equal(u2, 2.0 * u)  # a power of two: exact (NaN where NaN)
+        np.testing.assert_array_equal(v2, 2.0 * v)
+        assert np.isnan(u[0])
+    assert twice.time_knots(0.0, 40.0).tolist() == flow.time_knots(0.0, 40.0).tolist()
+    assert twice.max_speed(0.0, 40.0) == 2.0 * flow.max_speed(0.0, 40.0)
