@@ -42,6 +42,18 @@ def problem(resolution: str):
     return build(spec, base=base), spec
 
 
+def lonlat(failure: dict, projection) -> dict:
+    """A failed check with its positions in lon/lat."""
+    from oceanreach.geo import format_position
+
+    out = dict(failure)
+    for key in ("start", "goal", "at"):
+        if out.get(key) is not None:
+            lon, lat = projection.inverse(*out[key])
+            out[key] = format_position(float(lon), float(lat))
+    return out
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--starts", type=int, default=100)
@@ -85,11 +97,14 @@ def main(argv=None) -> int:
                "route_vs_front_min": float(front.min()) if len(front) else None,
                "route_vs_front_max": float(front.max()) if len(front) else None,
                "max_current": vmax, "wall_s": total.wall,
-               "messages": sorted({m for _, m in total.messages})[:20]}
+               "messages": sorted({m for _, m in total.messages})[:20],
+               "failures": [lonlat(f, prob.geo.projection) for f in total.failures]}
         out[name] = row
-        print(f"{name}: {json.dumps({k: v for k, v in row.items() if k != 'messages'})}")
+        print(f"{name}: {json.dumps({k: v for k, v in row.items() if k not in ('messages', 'failures')})}")
         for m in row["messages"]:
             print(f"    {m}")
+        for f in row["failures"][:40]:
+            print(f"    {f}")
     if args.json:
         args.json.write_text(json.dumps(out, indent=1))
     bad = sum(r["on_land"] + r["too_fast"] + r["below_bound"] for r in out.values())

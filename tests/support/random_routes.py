@@ -41,6 +41,7 @@ class Tally:
     below_bound: int = 0  # routes arriving before distance / (F + max |V|)
     worst_ratio: float = 0.0
     front: list = field(default_factory=list)  # (route − front) / (front − t0)
+    failures: list = field(default_factory=list)  # the routes that failed a check: what, where
     wall: float = 0.0
 
     def add(self, other: Tally) -> None:
@@ -54,6 +55,7 @@ class Tally:
         self.below_bound += other.below_bound
         self.worst_ratio = max(self.worst_ratio, other.worst_ratio)
         self.front += other.front
+        self.failures += other.failures
         self.wall += other.wall
 
 
@@ -94,16 +96,21 @@ def densified(xy: np.ndarray, spacing: float) -> np.ndarray:
 def check(route, flow, land, cell: float, spacing: float, vmax: float, tally: Tally) -> None:
     """The checks of the module's docstring on one route, counted into ``tally``."""
     tally.routes += 1
+    where = {"start": [float(v) for v in route.start], "goal": [float(v) for v in route.goal]}
     if land is not None:
         pts = densified(route.xy, spacing)
         line = shapely.LineString(route.xy)
-        if shapely.contains_xy(land, pts[:, 0], pts[:, 1]).any() or \
-                shapely.relate_pattern(line, land, "T********"):
+        wet = shapely.contains_xy(land, pts[:, 0], pts[:, 1])
+        if wet.any() or shapely.relate_pattern(line, land, "T********"):
             tally.on_land += 1
+            first = pts[np.flatnonzero(wet)[0]] if wet.any() else None
+            tally.failures.append({"check": "on land", **where,
+                                   "at": None if first is None else [float(v) for v in first]})
     ratio = implied_speed_ratio(route.t, route.xy, flow, route.speed_at, cell)
     tally.worst_ratio = max(tally.worst_ratio, ratio)
     if ratio > TOLERANCE:
         tally.too_fast += 1
+        tally.failures.append({"check": "too fast", **where, "ratio": float(ratio)})
     straight = float(np.hypot(*(np.asarray(route.goal) - np.asarray(route.start))))
     if route.arrival_time - route.t0 < straight / (route.speed + vmax) * (1 - 1e-12):
         tally.below_bound += 1

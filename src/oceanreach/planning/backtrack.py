@@ -307,18 +307,18 @@ def _thinned(xy: np.ndarray, durations, spacing: float, holdable, times=None):
 
 def _fly_until(xy, t0, speed, flow, name, durations, t_end, planned=None, rounds: int = 40):
     """The polyline flown at the fraction a ≤ 1 of ``speed`` that arrives at ``t_end`` (to 1e-9
-    of the duration, by bisection on a; the slowest fraction the current lets the vehicle hold
-    the polyline at, if it would still be early): ``(t, heading, a)``."""
+    of the duration, by bisection on a), at full speed on the stretches the current does not
+    let the vehicle hold at a × speed: ``(t, heading, speeds)``, ``speeds`` (n,) the speed from
+    each point on (None at full speed throughout)."""
     lo, hi = 0.0, 1.0
-    best = fly(xy, t0, speed, flow, name=name, durations=durations, planned=planned)
-    best = (*best, 1.0)
+    t, heading = fly(xy, t0, speed, flow, name=name, durations=durations, planned=planned)
+    best = (t, heading, None)
     span = t_end - t0
     for _ in range(rounds):
         a = 0.5 * (lo + hi)
         try:
-            t, heading = fly(xy, t0, a * speed, flow, name=name,
-                             durations=None if durations is None else durations / a,
-                             planned=None if planned is None else t0 + (planned - t0) / a)
+            t, heading, used = fly(xy, t0, a * speed, flow, name=name, durations=durations,
+                                   planned=planned, full=speed, return_speeds=True)
         except BacktrackFailure:  # too slow to hold the polyline against the current
             lo = a
             continue
@@ -326,9 +326,9 @@ def _fly_until(xy, t0, speed, flow, name, durations, t_end, planned=None, rounds
             lo = a
         else:
             hi = a
-            best = (t, heading, a)
+            best = (t, heading, np.append(used, used[-1]))
         if abs(t[-1] - t_end) <= 1e-9 * span:
-            return t, heading, a
+            break
     return best
 
 
@@ -522,8 +522,8 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
                     xy, t, heading = taut, t2, heading2
         speeds = None
         if arrive_at is not None and t[-1] < arrive_at:
-            t, heading, a = _fly_until(xy, result.t0, F, flow, name, durations, arrive_at, planned)
-            speeds = None if a >= 1.0 else np.full(len(t), a * F)
+            t, heading, speeds = _fly_until(xy, result.t0, F, flow, name, durations, arrive_at,
+                                            planned)
         return Route(t=t, xy=xy, heading=heading, speed=F, speeds=speeds, start=tuple(result.start),
                      goal=tuple(goal), t0=result.t0, arrival_time=float(t[-1]), unique=unique,
                      name=name, info={"front_arrival": float(arrival_time)})

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from oceanreach.errors import BacktrackFailure
+from oceanreach.errors import BacktrackFailure, FlowError
 
 __all__ = ["TOLERANCE", "flight_check", "fly", "implied_speed_ratio"]
 
@@ -49,7 +49,7 @@ def _ground(d, u, v, speed):
 
 
 def fly(xy: np.ndarray, t_start: float, speed, flow, *, name: str = "route", durations=None,
-        planned=None):
+        planned=None, full: float | None = None, return_speeds: bool = False):
     """Times (n,) and headings (n,) of a vehicle flying the polyline ``xy`` (n, 2) from
     ``t_start`` at ``speed`` through the water (a number, or an array (n - 1,) per stretch).
 
@@ -64,6 +64,11 @@ def fly(xy: np.ndarray, t_start: float, speed, flow, *, name: str = "route", dur
     vehicle's speed, a correction the backtracking made can leave such a stretch: its implied
     speed through the water, more than the vehicle's, is then what ``implied_speed_ratio``
     reports); without them it is an error.
+
+    ``full``, optional: the vehicle's full speed, when ``speed`` is less (slowed to arrive at a
+    given time): a stretch the current does not let it hold at ``speed`` is flown at ``full``
+    (``durations`` and ``planned`` are then those of the full speed). ``return_speeds``: also
+    return the speed each stretch was flown at (n - 1,).
 
     Each stretch is flown at the heading that holds it, which is the heading at its middle
     time; the schedule at the points (``Route.heading``, interpolated linearly in time) is the
@@ -81,6 +86,7 @@ def fly(xy: np.ndarray, t_start: float, speed, flow, *, name: str = "route", dur
     speeds = np.broadcast_to(np.asarray(speed, dtype=float), (max(n - 1, 0),))
     t = np.empty(n)
     heading = np.zeros(max(n - 1, 1))  # of each stretch
+    used = np.array(speeds, dtype=float)
     t[0] = t_start
     for k in range(n - 1):
         a, b = xy[k], xy[k + 1]
@@ -92,18 +98,10 @@ def fly(xy: np.ndarray, t_start: float, speed, flow, *, name: str = "route", dur
         d = d / L
         F = float(speeds[k])
         mid = 0.5 * (a + b)
-        u, v = flow.velocity_at(a[0], a[1], t[k])
-        s, h = _ground(d, u, v, F)
-        for _ in range(MIDDLE_ITERATIONS):
-            # the current at the middle, at the time the vehicle passes it (a fixed point: the
-            # time depends on the ground speed the current there gives)
-            if not np.isfinite(s):
-                break
-            s_before = s
-            u, v = flow.velocity_at(mid[0], mid[1], t[k] + 0.5 * L / s)
-            s, h = _ground(d, u, v, F)
-            if abs(s - s_before) <= 1e-12 * s:
-                break
+        s, h, u, v = _held(a, mid, d, L, t[k], F, flow)
+        if not np.isfinite(s) and full is not None and full > F:
+            F = used[k] = float(full)  # where the current demands it, at full speed
+            s, h, u, v = _held(a, mid, d, L, t[k], F, flow)
         dur = np.nan
         if not np.isfinite(s) and durations is not None and np.isfinite(durations[k]) \
                 and durations[k] > 0:
@@ -119,7 +117,8 @@ def fly(xy: np.ndarray, t_start: float, speed, flow, *, name: str = "route", dur
             raise BacktrackFailure(
                 f"route {name!r}: the stretch from ({a[0]:g}, {a[1]:g}) to ({b[0]:g}, {b[1]:g}) "
                 f"at t = {t[k]:g} cannot be flown at speed {F:g}: across it the current there "
-                f"({u:g}, {v:g}) is stronger than {TOLERANCE:g} × the vehicle")
+                f"({u:g}, {v:g}) is stronger than {TOLERANCE:g} × the vehicle, or so strong "
+                "against it that it would pass after the currents end")
         t[k + 1] = t[k] + L / s
         heading[k] = h
     c, sn = np.cos(heading), np.sin(heading)
@@ -127,7 +126,27 @@ def fly(xy: np.ndarray, t_start: float, speed, flow, *, name: str = "route", dur
     at[0], at[-1] = heading[0], heading[-1]
     if n > 2:
         at[1:-1] = np.arctan2(sn[:-1] + sn[1:], c[:-1] + c[1:])
-    return t, at
+    return (t, at, used) if return_speeds else (t, at)
+
+
+def _held(a, mid, d, L, t, F, flow):
+    # ground speed and heading of the stretch from a along d (length L, middle mid) leaving at
+    # t at speed F, with the current at its middle at the time the vehicle passes it (a fixed
+    # point: that time depends on the ground speed the current there gives); NaN if not held
+    u, v = flow.velocity_at(a[0], a[1], t)
+    s, h = _ground(d, u, v, F)
+    for _ in range(MIDDLE_ITERATIONS):
+        if not np.isfinite(s):
+            break
+        s_before = s
+        try:
+            u, v = flow.velocity_at(mid[0], mid[1], t + 0.5 * L / s)
+        except FlowError:  # so slow over ground that the vehicle would pass after the currents end
+            return np.nan, np.nan, u, v
+        s, h = _ground(d, u, v, F)
+        if abs(s - s_before) <= 1e-12 * s:
+            break
+    return s, h, u, v
 
 
 def implied_speed_ratio(t: np.ndarray, xy: np.ndarray, flow, speed, stretch: float) -> float:
@@ -177,8 +196,14 @@ def flight_check(route, flow, stretch: float) -> dict:
     """What flying ``route`` says of it: the largest speed through the water its times imply
     over a stretch of ``stretch`` or more, as a multiple of its speed (at most ``TOLERANCE``
     for a flyable route), and how its arrival compares with the front's (the solve's own
-    arrival at the goal), relative to the duration."""
+    arrival at the goal), relative to the duration; the times at which the route's times go
+    back, if any."""
     out = {"max_speed_ratio": implied_speed_ratio(route.t, route.xy, flow, route.speed_at, stretch)}
+    back = np.flatnonzero(np.diff(route.t) <= 0)
+    if back.size:
+        # (a formation segment that arrived after the next one starts: the route's times go
+        # back there, and no speed ratio is finite)
+        out["times_go_back_at"] = [float(route.t[k]) for k in back]
     front = route.info.get("front_arrival")
     if front is not None and route.duration > 0:
         out["arrival_vs_front"] = float((route.arrival_time - front) / (front - route.t0))
