@@ -281,19 +281,21 @@ def _clear_of_obstacles(obstacles, t, xy, cell) -> bool:
     return all(ob.clearance_along(t, xy, spacing=0.1 * cell).distance >= 0.0 for ob in obstacles)
 
 
-def _thinned(xy: np.ndarray, durations, spacing: float, holdable, times=None):
+def _thinned(xy: np.ndarray, durations, spacing: float, holdable, times=None, clear=None):
     """The polyline without points closer than ``spacing`` to the one before (the last step
     onto the start front's time, or one the coast cut short, can be very short; the goal
     stays), and the durations of the stretches merged (NaN when a merged one had none). A point
     stays where the stretch merged over it could not be held (``holdable(a, b)`` false for the
-    points' indices) and its duration is unknown."""
+    points' indices) and its duration is unknown, and where that stretch would cross the coast
+    (``clear(a, b)`` false: merging across a headland's tip would cut it)."""
     keep = [0]
     merged = []
     acc = 0.0
     for k in range(1, len(xy)):
         acc += np.nan if durations is None else float(durations[k - 1])
         last = k == len(xy) - 1
-        if not last and np.hypot(*(xy[k] - xy[keep[-1]])) < spacing:
+        if not last and np.hypot(*(xy[k] - xy[keep[-1]])) < spacing \
+                and (clear is None or clear(keep[-1], k + 1)):
             nxt = acc + (np.nan if durations is None else float(durations[k]))
             if np.isfinite(nxt) or holdable(keep[-1], k + 1):
                 continue  # merged into the next stretch
@@ -503,10 +505,10 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
         # (times: the backtracking's own at the points, for the current a merged stretch meets)
         planned = times
         times = np.full(len(xy), result.t0) if times is None else times
-        xy, durations, planned = _thinned(xy, durations, 0.05 * cell,
-                                          lambda a, b: _flyable(xy[b], xy[a],
-                                                                0.5 * (times[a] + times[b]), 0.0,
-                                                                vel, F), planned)
+        xy, durations, planned = _thinned(
+            xy, durations, 0.05 * cell,
+            lambda a, b: _flyable(xy[b], xy[a], 0.5 * (times[a] + times[b]), 0.0, vel, F), planned,
+            clear=lambda a, b: clear_one(xy[a][0], xy[a][1], xy[b][0], xy[b][1], *coast_args, geom))
         t, heading = fly(xy, result.t0, F, flow, name=name, durations=durations, planned=planned)
         if arrive_at is None:
             # pulled taut where a straight stretch is faster, if that arrives earlier

@@ -81,6 +81,14 @@ def fly(xy: np.ndarray, t_start: float, speed, flow, *, name: str = "route", dur
         When a stretch has no positive ground speed: the current along it is stronger than the
         vehicle (the plan is wrong there).
     """
+    try:
+        return _fly(xy, t_start, speed, flow, name, durations, planned, full, return_speeds)
+    except FlowError as exc:
+        raise BacktrackFailure(f"route {name!r}: flown at its speed, it would still be under way "
+                               f"when the currents end ({exc})") from None
+
+
+def _fly(xy, t_start, speed, flow, name, durations, planned, full, return_speeds):
     xy = np.asarray(xy, dtype=float)
     n = xy.shape[0]
     speeds = np.broadcast_to(np.asarray(speed, dtype=float), (max(n - 1, 0),))
