@@ -68,3 +68,28 @@ def test_a_tiny_change_of_the_start_changes_the_arrival_as_little(case):
         rel = abs(tb - ta) / (ta - a.t0)
         print(f"{case} {key}: relative change {rel:.2e}")
         assert rel < 1e-8
+
+
+@pytest.mark.skipif(nb.config.NUMBA_NUM_THREADS < 2, reason="one thread only on this machine")
+def test_a_formation_on_one_thread_and_two_gives_the_same_bits(monkeypatch):
+    """Algorithm 1 with its parallel search (and every band update in parallel) among islands
+    in the double gyre: the routes and γ the same to the last bit."""
+    from oceanreach.formation import plan_formation
+
+    monkeypatch.setattr(solver, "PARALLEL_BAND", 0)
+    grid = orc.Grid(x=(0, 2), y=(0, 1), shape=(120, 60)).with_land(
+        shapely.Point(1.0, 0.45).buffer(0.08))
+    flow = orc.flows.KinematicDoubleGyre(A=0.1, eps=0.25, omega=0.6283)
+    before = nb.get_num_threads()
+    try:
+        out = []
+        for threads in (1, 2):
+            nb.set_num_threads(threads)
+            g = plan_formation(flow, grid, leader_start=(0.3, 0.3), leader_goal=(1.7, 0.7),
+                               followers=[(0.35, 0.3), (0.325, 0.3 + 0.05 * np.sqrt(3) / 2)],
+                               speed=0.2, N=5, d_max=0.15, along=2)
+            out.append([g.gamma] + [a for r in g.routes for a in (r.t, r.xy, r.heading)])
+    finally:
+        nb.set_num_threads(before)
+    for a, b in zip(out[0], out[1], strict=True):
+        np.testing.assert_array_equal(a, b)
