@@ -59,8 +59,10 @@ def arrivals(summary: dict) -> dict:
 
 def perturbed_child(name: str, out: str, eps: float) -> None:
     """Run the scenario with its gridded currents multiplied by 1 + eps."""
-    import oceanreach.scenarios.run as runner
+    import oceanreach.scenarios.run  # noqa: F401  (the module, which the package's run() shadows)
     from oceanreach.cli.main import main
+
+    runner = sys.modules["oceanreach.scenarios.run"]
 
     build = runner.build
 
@@ -79,9 +81,11 @@ def main(argv=None) -> int:
     ap.add_argument("name", nargs="?", default="philippines-formation")
     ap.add_argument("--perturb", type=float, default=1e-9)
     ap.add_argument("--child", nargs=2, help=argparse.SUPPRESS)
+    ap.add_argument("--perturb-only", action="store_true",
+                    help="one run, then the perturbed ones (no repeated runs)")
     args = ap.parse_args(argv)
     if args.child:
-        perturbed_child(args.name, args.child[0], float(args.child[1]))
+        perturbed_child(args.name, args.child[0], float(args.child[1]) - 1.0)
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         cases = {
@@ -91,6 +95,8 @@ def main(argv=None) -> int:
             "PYTHONHASHSEED=12345": {"NUMBA_NUM_THREADS": "2", "PYTHONHASHSEED": "12345"},
             "fresh compile": {"NUMBA_NUM_THREADS": "2", "NUMBA_CACHE_DIR": str(tmp / "numba")},
         }
+        if args.perturb_only:
+            cases = dict(list(cases.items())[:1])
         rows = []
         for k, (label, env) in enumerate(cases.items()):
             routes, summary, doc = run(args.name, tmp / f"run{k}", env)
@@ -103,8 +109,8 @@ def main(argv=None) -> int:
         worst = 0.0
         for eps in (args.perturb, -args.perturb):
             out = tmp / f"eps{eps:+g}"
-            subprocess.run([sys.executable, __file__, args.name, "--child", str(out), repr(eps)],
-                           check=True)
+            subprocess.run([sys.executable, __file__, args.name, "--child", str(out),
+                            repr(1.0 + eps)], check=True)
             got = arrivals(json.loads((out / "summary.json").read_text()))
             for key, (t, duration) in base.items():
                 rel = abs(got[key][0] - t) / duration
