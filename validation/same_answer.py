@@ -53,8 +53,10 @@ def run(name: str, out: Path, env: dict, extra=()) -> tuple[str, str, dict]:
 
 def arrivals(summary: dict) -> dict:
     """Every route's (arrival time, duration), by name (formation members and blind routes too)."""
-    return {v["name"]: (v["arrival_time"], v["duration"])
-            for v in summary["vehicles"] + summary.get("blind_vehicles", [])}
+    out = {v["name"]: (v["arrival_time"], v["duration"]) for v in summary["vehicles"]}
+    out.update({v["name"] + " (blind)": (v["arrival_time"], v["duration"])
+                for v in summary.get("blind_vehicles", [])})
+    return out
 
 
 def perturbed_child(name: str, out: str, eps: float) -> None:

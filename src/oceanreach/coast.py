@@ -234,6 +234,15 @@ def _crosses(ax, ay, bx, by, e):  # pragma: no cover - compiled
 
 
 @nb.njit(cache=True, inline="always")
+def edge_distance(x, y, e):  # pragma: no cover - compiled
+    """Distance from the point (x, y) to the edge ``e = (x0, y0, x1, y1)``."""
+    ex, ey = e[2] - e[0], e[3] - e[1]
+    ll = ex * ex + ey * ey
+    t = 0.0 if ll == 0.0 else min(max(((x - e[0]) * ex + (y - e[1]) * ey) / ll, 0.0), 1.0)
+    return np.hypot(x - e[0] - t * ex, y - e[1] - t * ey)
+
+
+@nb.njit(cache=True, inline="always")
 def _on_edge(x, y, e):  # pragma: no cover - compiled
     # whether the point lies on the edge (to round-off of its coordinates)
     px, py, qx, qy = e[0], e[1], e[2], e[3]

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numba as nb
 import numpy as np
 
-from oceanreach.coast import clear_one
+from oceanreach.coast import clear_one, edge_distance
 
 __all__ = ["Passage", "closed_passages", "components_at", "water_components"]
 
@@ -146,11 +146,7 @@ def _coast_distance(px, py, edges, ptr, idx, geom, reach):  # pragma: no cover -
         for ii in range(max(i - reach, 0), min(i + reach + 1, nx)):
             c = jj * nx + ii
             for q in range(ptr[c], ptr[c + 1]):
-                e = edges[idx[q]]
-                ex, ey = e[2] - e[0], e[3] - e[1]
-                ll = ex * ex + ey * ey
-                t = 0.0 if ll == 0.0 else min(max(((px - e[0]) * ex + (py - e[1]) * ey) / ll, 0.0), 1.0)
-                best = min(best, np.hypot(px - e[0] - t * ex, py - e[1] - t * ey))
+                best = min(best, edge_distance(px, py, edges[idx[q]]))
     return best
 
 

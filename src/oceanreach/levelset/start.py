@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numba as nb
 import numpy as np
 
-from oceanreach.coast import clear_one, first_crossing, on_land_one
+from oceanreach.coast import clear_one, edge_distance, first_crossing, on_land_one
 from oceanreach.errors import FlowError, PlanningError
 from oceanreach.flows.base import Flow
 from oceanreach.grid import Grid
@@ -406,11 +406,7 @@ def _within_of_coast(pts, margin, edges, ptr, idx, land, geom):  # pragma: no co
             for i in range(i0, i1 + 1):
                 c = j * nx + i
                 for q in range(ptr[c], ptr[c + 1]):
-                    e = edges[idx[q]]
-                    ex, ey = e[2] - e[0], e[3] - e[1]
-                    ll = ex * ex + ey * ey
-                    t = 0.0 if ll == 0.0 else min(max(((px - e[0]) * ex + (py - e[1]) * ey) / ll, 0.0), 1.0)
-                    if np.hypot(px - e[0] - t * ex, py - e[1] - t * ey) < margin:
+                    if edge_distance(px, py, edges[idx[q]]) < margin:
                         return True
     return False
 

@@ -294,8 +294,15 @@ def _thinned(xy: np.ndarray, durations, spacing: float, holdable, times=None, cl
     for k in range(1, len(xy)):
         acc += np.nan if durations is None else float(durations[k - 1])
         last = k == len(xy) - 1
-        if not last and np.hypot(*(xy[k] - xy[keep[-1]])) < spacing \
-                and (clear is None or clear(keep[-1], k + 1)):
+        gap = np.hypot(*(xy[k] - xy[keep[-1]]))
+        if gap == 0.0 and not last and len(keep) == 1:
+            continue  # the start again: merged into the next stretch
+        if gap == 0.0 and len(keep) > 1:
+            # the same point again (a descent onto the centre it stood on): one point, reached
+            # by the stretch before it (in the time both took)
+            acc += merged.pop()
+            keep.pop()
+        elif not last and gap < spacing and (clear is None or clear(keep[-1], k + 1)):
             nxt = acc + (np.nan if durations is None else float(durations[k]))
             if np.isfinite(nxt) or holdable(keep[-1], k + 1):
                 continue  # merged into the next stretch

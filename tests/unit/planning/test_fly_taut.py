@@ -125,3 +125,17 @@ def test_pulling_never_crosses_land_thinner_than_a_cell():
     print(f"sliver tip: pulled route {(t2[-1] - exact) / g.dx:.3f} cells late, "
           f"the original {(t[-1] - exact) / g.dx:.3f}")
     assert (t2[-1] - exact) / g.dx <= 1.5 * 0.27
+
+
+def test_a_point_repeated_is_one_point_and_keeps_the_time_spent():
+    """A descent onto the centre the route stood on repeats a point: the flown polyline has it
+    once (two coinciding points cannot be flown), and the stretches keep the total duration."""
+    import sys
+
+    bt = sys.modules["oceanreach.planning.backtrack"]
+    xy = np.array([[0, 0], [0, 0], [1, 0], [1, 0], [2, 0], [3, 0], [3, 0]], dtype=float)
+    durations = np.ones(6)
+    out, merged, _ = bt._thinned(xy, durations, 0.05, lambda a, b: False)
+    np.testing.assert_array_equal(out, [[0, 0], [1, 0], [2, 0], [3, 0]])
+    assert merged.sum() == durations.sum()
+    assert np.all(np.hypot(*np.diff(out, axis=0).T) > 0)
