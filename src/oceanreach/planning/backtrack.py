@@ -59,8 +59,11 @@ def first_arrival(result: ReachResult, point) -> float:
     """The time the front first reached ``point``: the arrival-time field read as the
     backtracking reads it (from the reached cell centres in sight across the water); NaN where
     it sees none."""
-    gx, gy = arrival_gradient(result)
-    return float(_Field(result.grid, result.arrival, gx, gy)(*map(float, point))[0])
+    field = result.derived.get("first_arrival")
+    if field is None:  # (once per solve: a formation asks it of every candidate's segment)
+        field = result.derived["first_arrival"] = _Field(result.grid, result.arrival,
+                                                         *arrival_gradient(result))
+    return float(field(*map(float, point))[0])
 
 
 def into_water_many(grid, p: np.ndarray) -> np.ndarray:

@@ -7,7 +7,8 @@ its speed through the water F. On a stretch ``a → b`` in the current V the gro
     s = d̂·V + √(F² − |V|² + (d̂·V)²),        heading ĥ = (s d̂ − V) / F,
 
 and the stretch takes ``|b − a| / s``, the current taken at the stretch's middle (the middle in
-time found by one fixed-point step: second order in the stretch's length).
+time found by fixed-point iteration, at most ``MIDDLE_ITERATIONS`` evaluations: second order in
+the stretch's length).
 
 In a current stronger than the vehicle the directions it can hold over ground are a cone, and an
 optimal route runs along its edge (the heading square to the current), where round-off alone can
