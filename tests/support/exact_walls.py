@@ -1,16 +1,19 @@
 """Exact minimum times among polygonal land in a uniform current.
 
-In a uniform current ``U`` a vehicle of speed ``F > |U|`` that keeps a constant heading moves in a
+In a uniform current ``U`` a vehicle of speed ``F`` that keeps a constant heading moves in a
 straight line; to cover the displacement ``d`` it takes ``|d| / s(d̂)``, where the ground speed
 along ``d̂`` is
 
     s(d̂) = d̂·U + √(F² − |U|² + (d̂·U)²)
 
-(the heading ``h`` solves ``F h + U = s d̂``). This is a norm (asymmetric, but convex: its unit
-ball is the disc of radius F about U, scaled), so the fastest path from ``a`` to ``b`` avoiding
-polygons is a shortest path in that norm: a chain of straight segments that bends only at the
-polygons' vertices. It is found exactly by Dijkstra's algorithm on the visibility graph of the
-start, the goal and the vertices (directed: the norm is not symmetric).
+(the heading ``h`` solves ``F h + U = s d̂``). For ``F > |U|`` this is a norm (asymmetric, but
+convex: its unit ball is the disc of radius F about U, scaled); for ``F ≤ |U|`` only the
+directions of a cone can be held (elsewhere the time is infinite), and since the set reachable
+in a given time is still that disc, the triangle inequality holds as well. So the fastest path
+from ``a`` to ``b`` avoiding polygons is a shortest path in that metric: a chain of straight
+segments that bends only at the polygons' vertices. It is found exactly by Dijkstra's algorithm
+on the visibility graph of the start, the goal and the vertices (directed: the metric is not
+symmetric).
 """
 
 from __future__ import annotations
@@ -24,19 +27,26 @@ __all__ = ["ground_speed", "leg_time", "shortest_time"]
 
 
 def ground_speed(direction, speed: float, current=(0.0, 0.0)) -> float:
-    """``s(d̂)``: the ground speed along the unit vector ``direction``."""
+    """``s(d̂)``: the ground speed along the unit vector ``direction``; 0 where the vehicle
+    cannot make way along it (a current stronger than the vehicle: outside the cone of ground
+    directions it can hold)."""
     d = np.asarray(direction, dtype=float)
     d = d / np.hypot(*d)
     U = np.asarray(current, dtype=float)
     du = float(d @ U)
-    return du + np.sqrt(speed ** 2 - U @ U + du * du)
+    disc = speed ** 2 - U @ U + du * du
+    s = du + np.sqrt(disc) if disc >= 0.0 else 0.0
+    return max(s, 0.0)
 
 
 def leg_time(a, b, speed: float, current=(0.0, 0.0)) -> float:
-    """Time of the straight leg ``a → b`` at constant heading."""
+    """Time of the straight leg ``a → b`` at constant heading (inf where it cannot be held)."""
     d = np.asarray(b, dtype=float) - np.asarray(a, dtype=float)
     n = float(np.hypot(*d))
-    return 0.0 if n == 0.0 else n / ground_speed(d, speed, current)
+    if n == 0.0:
+        return 0.0
+    s = ground_speed(d, speed, current)
+    return n / s if s > 0.0 else np.inf
 
 
 def _blocked(a, b, land) -> bool:

@@ -33,7 +33,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from oceanreach.errors import InvalidInput, PlanningError, UnreachableGoal
+from oceanreach.errors import BacktrackFailure, InvalidInput, PlanningError, UnreachableGoal
 from oceanreach.formation.scores import RegularPolygon
 from oceanreach.formation.search import search, search_centre, search_regular
 from oceanreach.formation.tracks import disc_tracks, field_tracks
@@ -559,6 +559,8 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
                                        name="leader", simulate=False)
                         except UnreachableGoal:  # from there, not within the flow's time span
                             events[-1]["leader_goal_unreachable"] = True
+                        except BacktrackFailure as exc:  # from there, no route it can fly
+                            events[-1]["leader_route_failed"] = str(exc)
                     if new is not None:
                         gain = (route_L.arrival_time - t_prev) - (new.arrival_time - t_next)
                         events[-1]["leader_gain"] = float(gain)

@@ -1,30 +1,27 @@
 """Backtracking the optimal route from the arrival-time field (Eq. 8, A.4).
 
 On the front at time t the outward normal ``∇φ/|∇φ|`` equals ``∇T/|∇T|``, so the route needs
-only the arrival-time field T(x): from the goal at its arrival time, integrate
-
-    dX/dt = F ∇T/|∇T| + V(X, t)
-
-backward in time (classical RK4), and after each step project the point back onto the isochrone
-``T(X) = t`` (one Newton step along ∇T, as in Appendix A.2). Two places need care:
+only the arrival-time field T(x): from the goal at its arrival time the route is walked back in
+time, each step a flight at the vehicle's speed with the heading along ∇T, or where that step
+cannot be flown (into the coast or an obstacle, or where the field does not descend) the best
+heading that can (:mod:`oceanreach.planning.walk`). Three places need care:
 
 * **the start**: T has a cone point there. Inside the start front the route follows the
-  characteristic that ends where the backtracked route meets the front (exact, see
+  characteristic that ends where the walk meets the front (exact, see
   :mod:`oceanreach.levelset.start`);
 * **where optimal routes meet**: T has a ridge (a kink). Gradients are taken one-sided towards
   the earlier-reached neighbour wherever the two one-sided slopes disagree, so each route follows
   one of the two branches; a goal on a ridge is flagged (``Route.unique = False``);
 * **the coast**: the field is read only from cell centres in sight across the water
-  (:mod:`oceanreach.planning.field`), and a step whose chord would cross the coast slides along
-  it instead (as a vehicle held off the coast does).
+  (:mod:`oceanreach.planning.field`), and no step crosses the coast.
 
 The route is then pulled taut (:mod:`oceanreach.planning.taut`): a straight stretch in the water
 replaces the points between its ends where it is faster, and the route bends round the coast's
 corners as the exact shortest routes do.
 
 The route's times are then those of a vehicle flying its polyline at speed F
-(:func:`oceanreach.planning.fly.fly`): the route is exactly flyable, and its arrival time is its
-own. ``info["front_arrival"]`` keeps the time the front reached the goal; the two agree to the
+(:func:`oceanreach.planning.fly.fly`): the route is flyable, and its arrival time is its own.
+``info["front_arrival"]`` keeps the time the front reached the goal; the two agree to the
 solve's accuracy.
 """
 
@@ -33,22 +30,16 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from oceanreach.coast import clear_one, edge_through, first_crossing_edge
-from oceanreach.errors import BacktrackFailure
+from oceanreach.coast import clear_one
+from oceanreach.errors import BacktrackFailure, FlowError
 from oceanreach.levelset.result import ReachResult
-from oceanreach.levelset.start import signed_distance
 from oceanreach.planning.field import axis_gradient, sample
-from oceanreach.planning.fly import fly
+from oceanreach.planning.fly import TOLERANCE, fly, kept_on_time
 from oceanreach.planning.route import Route
 from oceanreach.planning.taut import pulled_taut
+from oceanreach.planning.walk import Walk
 
 __all__ = ["arrival_gradient", "backtrack", "first_arrival"]
-
-#: cells between the backtracked point at the start front's time and that front beyond which
-#: the route is lost (BacktrackFailure)
-MAX_GAP = 2.0
-
-
 
 def arrival_gradient(result: ReachResult) -> tuple[np.ndarray, np.ndarray]:
     """``∇T`` at the cell centres, shapes (ny, nx); NaN where T is unknown."""
@@ -124,24 +115,6 @@ def causal(T: np.ndarray, grid, speed: float, t_start: float, sweeps: int = 10_0
             break
         T[bad] = lower[bad]
     return T
-
-
-def _out_of_obstacles(obstacles, p: np.ndarray, t: float, clearance: float) -> np.ndarray:
-    """The point, pushed out along the distance gradient of any obstacle it is closer to
-    than ``clearance`` at time ``t``: the front never holds points inside an obstacle, so
-    the route does not either (where it would, the zero level it is projected onto is the
-    edge that a moving obstacle is cutting into the reached set, which no route follows)."""
-    for ob in obstacles:
-        d = float(ob.signed_distance(p[0], p[1], t))
-        if d >= clearance:
-            continue
-        e = 1e-6 + 1e-3 * clearance
-        gx = float(ob.signed_distance(p[0] + e, p[1], t) - ob.signed_distance(p[0] - e, p[1], t))
-        gy = float(ob.signed_distance(p[0], p[1] + e, t) - ob.signed_distance(p[0], p[1] - e, t))
-        n = np.hypot(gx, gy)
-        if n > 0:
-            p = p + (clearance - d) * np.array([gx, gy]) / n
-    return p
 
 
 @nb.njit(cache=True)
@@ -252,19 +225,6 @@ def _ridge_branch(result: ReachResult, field, goal, s: float) -> tuple[np.ndarra
     return None, True
 
 
-def _leg(d, u, v, speed):
-    # time of the straight leg d at constant heading in the current (u, v)
-    L = float(np.hypot(d[0], d[1]))
-    if L == 0.0:
-        return 0.0
-    du = (d[0] * u + d[1] * v) / L
-    disc = speed * speed - (u * u + v * v) + du * du
-    if disc <= 0.0:
-        return np.inf
-    s = du + np.sqrt(disc)
-    return L / s if s > 0.0 else np.inf
-
-
 def _flyable(p, q, t, h, vel, speed) -> bool:
     """Whether the chord p → q (backward in time from ``t``, over about ``h``) can be held at
     ``speed`` through the current at its middle (see :mod:`oceanreach.planning.fly`)."""
@@ -317,20 +277,26 @@ def _thinned(xy: np.ndarray, durations, spacing: float, holdable, times=None, cl
             None if times is None else np.asarray(times)[keep])
 
 
-def _fly_until(xy, t0, speed, flow, name, durations, t_end, planned=None, rounds: int = 40):
+def _fly_until(xy, t0, speed, flow, name, t_end, rounds: int = 40):
     """The polyline flown at the fraction a ≤ 1 of ``speed`` that arrives at ``t_end`` (to 1e-9
     of the duration, by bisection on a), at full speed on the stretches the current does not
-    let the vehicle hold at a × speed: ``(t, heading, speeds)``, ``speeds`` (n,) the speed from
-    each point on (None at full speed throughout)."""
+    let the vehicle hold at a × speed: ``(t, xy, heading, speeds)``, ``speeds`` (n,) the speed
+    from each point on (None at full speed, when even that arrives later); None when the
+    vehicle cannot fly the polyline at full speed."""
+    try:
+        t, heading = fly(xy, t0, speed, flow, name=name)
+    except BacktrackFailure:
+        return None
+    best = (t, xy, heading, None)
+    if t[-1] >= t_end:  # even at full speed, later: at full speed
+        return best
     lo, hi = 0.0, 1.0
-    t, heading = fly(xy, t0, speed, flow, name=name, durations=durations, planned=planned)
-    best = (t, heading, None)
     span = t_end - t0
     for _ in range(rounds):
         a = 0.5 * (lo + hi)
         try:
-            t, heading, used = fly(xy, t0, a * speed, flow, name=name, durations=durations,
-                                   planned=planned, full=speed, return_speeds=True)
+            t, heading, used = fly(xy, t0, a * speed, flow, name=name, full=speed,
+                                   return_speeds=True)
         except BacktrackFailure:  # too slow to hold the polyline against the current
             lo = a
             continue
@@ -338,120 +304,19 @@ def _fly_until(xy, t0, speed, flow, name, durations, t_end, planned=None, rounds
             lo = a
         else:
             hi = a
-            best = (t, heading, np.append(used, used[-1]))
+            best = (t, xy, heading, np.append(used, used[-1]))
         if abs(t[-1] - t_end) <= 1e-9 * span:
             break
     return best
 
 
-def _reachable_join(front: np.ndarray, ps: list, vel, t: float, speed: float, tries: int = 12):
-    """``(k, r)``: the first of the backtracked points from the start front on (``ps[-1 - k]``)
-    that a straight leg from some point ``r`` of the front (its vertices) reaches at constant
-    heading, in the current at the leg's middle, and the quickest such ``r``; (0, nearest
-    vertex) when none of the first ``tries`` is."""
-    for k in range(min(tries, len(ps) - 1)):
-        b = ps[-1 - k]
-        best, where = np.inf, None
-        for r in front:
-            leg = _leg(b - r, *vel(0.5 * (r + b), t), speed)
-            if leg < best:
-                best, where = leg, r
-        if where is not None:
-            return k, where
-    b = ps[-1]
-    return 0, front[int(np.argmin(np.hypot(*(front - b).T)))]
+#: a walk ahead of the start front by at most this many steps joins the front as it is (flown
+#: from the start, the route is then that much later than the walk's times); one further ahead is
+#: walked again from the goal, later by as much (up to ``WALKS`` times)
+AHEAD_STEPS = 2.0
 
-
-def _chord_cells(p0, p1, geom) -> np.ndarray:
-    # the cells of the box around a chord (the chord stays within them)
-    x0, y0, dx, dy, nx, ny = geom
-    nx, ny = int(nx), int(ny)
-    i0, i1 = sorted(int(np.floor((q - x0) / dx)) for q in (p0[0], p1[0]))
-    j0, j1 = sorted(int(np.floor((q - y0) / dy)) for q in (p0[1], p1[1]))
-    return np.array([j * nx + i for j in range(max(j0, 0), min(j1, ny - 1) + 1)
-                     for i in range(max(i0, 0), min(i1, nx - 1) + 1)], dtype=np.int64)
-
-
-#: steps in a row without descent after which the route goes on by the cells' centres, and
-#: how many cells it goes so
-STALL = 4
-DESCENT_CELLS = 2
-
-
-def _clip(p0, p1, coast, geom):
-    """``p1``, or — when the chord from ``p0`` (in the water) crosses the coast — the motion
-    along the coast: the chord's part along the first edge it crosses (or the edge ``p0`` lies
-    on, when it leaves the coast into the land), stopped short of any further crossing; ``p0``
-    itself when none of that is clear of the land."""
-    edges, ptr, idx, land = coast
-    if clear_one(p0[0], p0[1], p1[0], p1[1], edges, ptr, idx, land, geom):
-        return p1
-    f, k = first_crossing_edge(p0[0], p0[1], p1[0], p1[1], edges, ptr, idx, _chord_cells(p0, p1, geom))
-    if k < 0:
-        k = edge_through(p0[0], p0[1], edges, ptr, idx, geom)
-    if k >= 0:
-        e = edges[k, 2:] - edges[k, :2]
-        e = e / np.hypot(*e)
-        slide = p0 + float(np.dot(p1 - p0, e)) * e
-        if clear_one(p0[0], p0[1], slide[0], slide[1], edges, ptr, idx, land, geom):
-            return slide
-        f2, _ = first_crossing_edge(p0[0], p0[1], slide[0], slide[1], edges, ptr, idx,
-                                    _chord_cells(p0, slide, geom))
-        q = p0 + max(f2 - 1e-3, 0.0) * (slide - p0)
-    else:
-        q = p0 + max(f - 1e-3, 0.0) * (p1 - p0)
-    return q if clear_one(p0[0], p0[1], q[0], q[1], edges, ptr, idx, land, geom) else p0.copy()
-
-
-def _descent(grid, T, p, cells: int):
-    """From ``p``: the centre of the water cell in reach (the 3 × 3 cells around, seen in a
-    straight line) with the earliest arrival, then on from centre to centre through open faces
-    to the neighbour with the earliest arrival, ``cells`` times or until none is earlier. Returns
-    ``[(centre, T)]`` in order (empty when no centre is in reach)."""
-    coast = grid.coast
-    j, i = grid.cell_of(p[0], p[1])
-    best, best_t = None, np.inf
-    for jj in range(max(j - 1, 0), min(j + 2, grid.ny)):
-        for ii in range(max(i - 1, 0), min(i + 2, grid.nx)):
-            c = np.array([grid.xc[ii], grid.yc[jj]])
-            if np.isfinite(T[jj, ii]) and T[jj, ii] < best_t and coast.clear(p, c)[0]:
-                best, best_t = (jj, ii), float(T[jj, ii])
-    if best is None:
-        return []
-    out = [(np.array([grid.xc[best[1]], grid.yc[best[0]]]), best_t)]
-    j, i = best
-    for _ in range(cells):
-        nxt = None
-        for dj, di, is_open in ((0, -1, coast.open_x[j, i]), (0, 1, coast.open_x[j, i + 1]),
-                                (-1, 0, coast.open_y[j, i]), (1, 0, coast.open_y[j + 1, i])):
-            jj, ii = j + dj, i + di
-            if is_open and np.isfinite(T[jj, ii]) and T[jj, ii] < (best_t if nxt is None else nxt[2]):
-                nxt = (jj, ii, float(T[jj, ii]))
-        if nxt is None:
-            break
-        j, i, best_t = nxt
-        out.append((np.array([grid.xc[i], grid.yc[j]]), best_t))
-    return out
-
-
-def _steer(p, q, coast, geom, time_at, fallback, turn: float = np.radians(15.0)):
-    """The chord p → q turned by the least multiple of ``turn`` to either side that leaves it
-    clear of the coast; of the two sides, the end with the earlier arrival time (the descent
-    the backtracking follows); ``fallback`` when neither side is clear or earlier."""
-    edges, ptr, idx, land = coast
-    d = np.asarray(q) - p
-    best, best_t = fallback, time_at(fallback)
-    for side in (1.0, -1.0):
-        for k in range(1, 12):
-            a = side * k * turn
-            c, s = np.cos(a), np.sin(a)
-            r = p + np.array([c * d[0] - s * d[1], s * d[0] + c * d[1]])
-            if clear_one(p[0], p[1], r[0], r[1], edges, ptr, idx, land, geom):
-                tr = time_at(r)
-                if np.isfinite(tr) and not (tr >= best_t):
-                    best, best_t = r, tr
-                break
-    return best
+#: walks from the goal, at most
+WALKS = 4
 
 
 def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "vehicle",
@@ -460,14 +325,29 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
     """The time-optimal route from ``result.start`` to ``goal`` (Eq. 8), flown at the vehicle's
     speed (its times and headings those of a vehicle holding it, its arrival time its own).
 
+    The route is walked back from the goal (:mod:`oceanreach.planning.walk`), joined to the
+    start front's characteristic, thinned, pulled taut where that is faster, and flown forward
+    from the start (:func:`oceanreach.planning.fly.fly`). Where the walk met the start front's
+    set later than that front (the route is slower there than the front was), the vehicle
+    takes the start front's characteristic at the fraction of its speed that brings it to the
+    walk at the walk's time (``Route.speeds``), so that it meets the currents when the walk did.
+
     ``arrive_at``: a time the route must reach the goal at (a formation's next optimisation
     time, when the group is to be there together): the route is then flown at the one fraction
-    of the speed that arrives then (``Route.speeds``; at full speed, and at most a little later,
-    when even that is not enough: the solve's accuracy).
+    of the speed that arrives then (``Route.speeds``; at full speed where the current does not
+    let the vehicle hold that fraction, and on the walk's times, a little earlier, when no
+    fraction arrives then).
 
     ``levels``: backtrack on the level sets φ(x, t) the solve kept (Eq. 8 as written; needed
     where moving obstacles make the reachable set non-monotone) rather than on the arrival-time
     field; default: when the solve kept them.
+
+    Raises
+    ------
+    BacktrackFailure
+        Where no heading keeps the vehicle off the coast, or the walk does not meet the start
+        front's set (a passage narrower than the grid resolves), or the route flown would still
+        be under way when the currents end.
     """
     grid, flow, F, disc = result.grid, result.flow, result.speed, result.disc
     coast = grid.coast
@@ -475,13 +355,13 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
     coast_args = (coast.edges, coast.ptr, coast.idx, coast.land)
     # on the kept level sets when the solve kept them (among moving obstacles, or asked)
     levels = result.history is not None if levels is None else bool(levels) and result.history is not None
-    if levels:
-        field = _Levels(grid, result.history)
+    field = _Levels(grid, result.history) if levels else None
     t_disc = disc.t0 + disc.tau
-    vmax = flow.max_speed(result.t0, arrival_time)
+    t_goal = float(arrival_time)
+    vmax = flow.max_speed(result.t0, t_goal)
     if vmax is None:  # no declared bound: the one the solve's steps used
         vmax = result.stats.get("speed_bound", 0.0)
-    if not levels and arrival_time > t_disc:
+    if not levels:
         # the causal field and its gradients, once per solve and speed bound
         key = ("causal", F + vmax)
         if key not in result.derived:
@@ -492,50 +372,44 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
     if step is None:
         step = 0.5 * min(grid.dx, grid.dy) / (F + vmax)
     cell = min(grid.dx, grid.dy)
+    vel, vel_many = _currents(grid, flow)
 
-    def vel(p, t):
-        # (an intermediate Runge–Kutta point may stray past a wall or the coast: the current
-        # at the nearest water)
-        x = min(max(p[0], grid.x[0]), grid.x[1])
-        y = min(max(p[1], grid.y[0]), grid.y[1])
-        out = np.array(flow.velocity_at(x, y, t))
-        if not np.isfinite(out).all():
-            x, y = into_water_many(grid, np.array([[x, y]]))[0]
-            out = np.array(flow.velocity_at(x, y, t))
-        return out
-
-    def normal(p, s, fallback):
-        _, ax, ay = field(p[0], p[1], s)
-        n = np.hypot(ax, ay)
-        if not np.isfinite(n) or n == 0.0:
-            return fallback
-        return np.array([ax, ay]) / n
-
-    def done(xy, unique=True, durations=None, times=None):
-        # (times: the backtracking's own at the points, for the current a merged stretch meets)
-        planned = times
-        times = np.full(len(xy), result.t0) if times is None else times
-        xy, durations, planned = _thinned(
-            xy, durations, 0.05 * cell,
-            lambda a, b: _flyable(xy[b], xy[a], 0.5 * (times[a] + times[b]), 0.0, vel, F), planned,
+    def done(xy, times, unique=True):
+        # the polyline on the walk's times (thinned), or flown at full speed (as it is, or
+        # pulled taut) where that arrives earlier and the vehicle holds every stretch of it
+        xy, _, times = _thinned(
+            xy, None, 0.05 * cell,
+            lambda a, b: _flyable(xy[b], xy[a], 0.5 * (times[a] + times[b]), 0.0, vel, F), times,
             clear=lambda a, b: clear_one(xy[a][0], xy[a][1], xy[b][0], xy[b][1], *coast_args, geom))
-        t, heading = fly(xy, result.t0, F, flow, name=name, durations=durations, planned=planned)
-        if arrive_at is None:
-            # pulled taut where a straight stretch is faster, if that arrives earlier
-            taut = pulled_taut(xy, t, flow, F, grid.coast, 0.5 * cell, grid.corners,
+        heading, speeds = kept_on_time(xy, times, flow)
+        schedule = (times, xy, heading, speeds)
+        best = schedule if np.max(speeds) <= TOLERANCE * F else None
+        if arrive_at is not None:
+            # at one fraction of the speed throughout, if that arrives then; a formation's
+            # segment that no flight holds is its schedule (the speed through the water it needs
+            # is what the flight check reports: the group is then where it cannot be)
+            best = _fly_until(xy, result.t0, F, flow, name, arrive_at) or best or schedule
+        else:
+            taut = pulled_taut(xy, times, flow, F, grid.coast, 0.5 * cell, grid.corners,
                                duration=step)
-            if len(taut) != len(xy):
+            for path in (xy, taut) if len(taut) != len(xy) else (xy,):
                 try:
-                    t2, heading2 = fly(taut, result.t0, F, flow, name=name)
+                    t2, heading2 = fly(path, result.t0, F, flow, name=name)
                 except BacktrackFailure:
-                    t2 = None
-                if t2 is not None and t2[-1] < t[-1] and _clear_of_obstacles(result.obstacles, t2,
-                                                                             taut, cell):
-                    xy, t, heading = taut, t2, heading2
-        speeds = None
-        if arrive_at is not None and t[-1] < arrive_at:
-            t, heading, speeds = _fly_until(xy, result.t0, F, flow, name, durations, arrive_at,
-                                            planned)
+                    continue
+                if (best is None or t2[-1] < best[0][-1]) and \
+                        _clear_of_obstacles(result.obstacles, t2, path, cell):
+                    best = (t2, path, heading2, None)
+        if best is None:
+            k = int(np.argmax(speeds))
+            raise BacktrackFailure(
+                f"route {name!r}: the stretch from ({xy[k][0]:g}, {xy[k][1]:g}) at t = "
+                f"{times[k]:g} needs {speeds[k] / F:.3g} × the vehicle's speed through the water "
+                "on the planned times, and flown at its speed the route meets currents it cannot "
+                "hold against: refine the grid")
+        t, xy, heading, speeds = best
+        if speeds is not None and np.all(speeds == F):
+            speeds = None
         return Route(t=t, xy=xy, heading=heading, speed=F, speeds=speeds, start=tuple(result.start),
                      goal=tuple(goal), t0=result.t0, arrival_time=float(t[-1]), unique=unique,
                      name=name, info={"front_arrival": float(arrival_time)})
@@ -543,125 +417,94 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
     if arrival_time <= t_disc:
         # a goal the exact start front already holds: the ray that reaches it
         ray_t, xy, _ = disc.track_until(goal, float(arrival_time))
-        return done(xy, durations=np.diff(ray_t))
+        return done(xy, ray_t)
     first, unique = _ridge_branch(result, field, goal, float(arrival_time))
-    p = np.array(goal, dtype=float)
-    t = float(arrival_time)
-    n_prev = first if first is not None else normal(p, t, None)
-    if n_prev is None:
-        n_prev = np.array(goal) - np.array(result.start)
-        n_prev = n_prev / max(np.hypot(*n_prev), 1e-300)
-    ts, ps = [t], [p.copy()]
-    steps = []  # the integrated duration of the step that gave each point after the first
-    forced = first
-    stalled = 0  # steps in a row on which the field did not descend
-    # (the field a stalled route descends: the first arrivals when on the kept level sets)
-    T_field = result.arrival if levels else field.field.args[0]
-    while t > t_disc + 1e-9 * step:
-        h = min(step, t - t_disc)  # the last step lands on the start front's time
+    walk = Walk(result, field, levels, step, vel, vel_many)
+    towards = np.asarray(goal, dtype=float) - np.asarray(result.start, dtype=float)
+    towards = towards / max(float(np.hypot(*towards)), 1e-300)
+    # (walked again from the goal later by as much where the walk ran ahead of the front; the
+    # one least ahead is joined to the front as it is, the walk's times later by as much)
+    walks = []
+    for _ in range(WALKS):
+        try:
+            w = walk.run(goal, t_goal, first, towards)
+        except BacktrackFailure as exc:
+            raise BacktrackFailure(f"route {name!r}: {exc}") from None
+        except FlowError as exc:  # (walked again later, past the currents' end)
+            raise BacktrackFailure(f"route {name!r}: flown at its speed, it would still be under "
+                                   f"way when the currents end ({exc})") from None
+        walks.append(w)
+        if w.ahead is None or w.ahead <= AHEAD_STEPS * step:
+            break
+        t_goal += w.ahead
+    w = min(walks, key=lambda w: 0.0 if w.ahead is None else w.ahead)
+    try:
+        xy, times = _joined(disc, w, flow, F, name, coast)
+        return done(xy, times, unique)
+    except FlowError as exc:  # (a walk taken later, past the currents' end)
+        raise BacktrackFailure(f"route {name!r}: flown at its speed, it would still be under way "
+                               f"when the currents end ({exc})") from None
 
-        def rhs(q, s, forced=forced, n_prev=n_prev):
-            n = forced if forced is not None else normal(q, s, n_prev)
-            return -(F * n + vel(q, s))
 
-        k1 = rhs(p, t)
-        forced = None
-        k2 = rhs(p + 0.5 * h * k1, t - 0.5 * h)
-        k3 = rhs(p + 0.5 * h * k2, t - 0.5 * h)
-        k4 = rhs(p + h * k3, t - h)
-        q = p + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
-        plain = q.copy()  # the integrated motion, before any correction
-        t_before = t
-        if result.obstacles:
-            q = _out_of_obstacles(result.obstacles, q, t, 0.5 * cell)
-        wanted = q
-        q = _clip(p, q, coast_args, geom)
-        if np.hypot(*(q - p)) < 0.25 * np.hypot(*(wanted - p)):
-            # the coast stops the step almost at once (at a headland's tip the field's direction
-            # may point through the land): turned towards either side until it is clear, the
-            # side that reaches the earlier time
-            q = _steer(p, wanted, coast_args, geom, lambda x, t=t: field(x[0], x[1], t)[0], q)
-        if not _flyable(p, q, t_before, h, vel, F):
-            # a correction that the vehicle could not follow (in a current far stronger than
-            # it, the ground directions it can hold are a narrow cone): the motion as integrated
-            q = _clip(p, plain, coast_args, geom)
-        steps.append(h if np.array_equal(q, plain) else np.nan)
-        # the route's time at its new point is the front's there (a step that the coast cut
-        # short has used less of it), but at least a tenth of a step earlier and at most one
-        # and a half (where the field is coarse against a strong current): on the arrival
-        # time field its value there; on the kept level sets, the time the front reaches the
-        # point from the level set a step earlier, φ / (F |∇φ| + V·∇φ)
-        if levels:
-            phi, ax, ay = field(q[0], q[1], t - h)
-            u, v = vel(q, t - h)
-            rate = F * np.hypot(ax, ay) + u * ax + v * ay
-            Tq = t - h + phi / rate if np.isfinite(phi) and rate > 0 else np.nan
-        else:
-            Tq = field(q[0], q[1], t)[0]
-        stalled = stalled + 1 if not (Tq < t - 0.1 * h) else 0
-        t = min(float(Tq), t - 0.1 * h) if np.isfinite(Tq) else t - h
-        t = max(t, t_disc)
-        p = q
-        ts.append(t)
-        ps.append(p.copy())
-        if stalled >= STALL:
-            # the field read at the point no longer descends (between islets a cell apart the
-            # cells around a point may hold times the front brought from either side; a slot
-            # between the coast and a sandbar narrower than a cell can hold the route): on to
-            # the water cells' centres that the front came from, through open faces, from the
-            # latest point of the route that sees one (the points after it are dropped)
-            for back in range(len(ps) - 1, max(len(ps) - 1 - 4 * STALL, 0) - 1, -1):
-                path = _descent(grid, T_field, ps[back], DESCENT_CELLS)
-                if path:
-                    del ps[back + 1:], ts[back + 1:], steps[back:]
-                    t = ts[-1]
-                    for c, tc in path:
-                        t = max(min(tc, t - 0.1 * h), t_disc)
-                        ts.append(t)
-                        ps.append(c.copy())
-                        steps.append(np.nan)
-                        if t <= t_disc:  # at the start front's time: joined to it from here
-                            break
-                    p = ps[-1].copy()
-                    break
-            stalled = 0
-        n_prev = normal(p, t, n_prev)
-    # inside the start front: the characteristic (the exact optimal route) ending there
-    # (its end point, on the front, is replaced by the backtracked point at the same time)
-    gap = abs(float(signed_distance(disc.polygon, ps[-1][None])[0]))
-    if gap > MAX_GAP * cell:
+def _currents(grid, flow):
+    """``vel(p, t)`` and ``vel_many(points, t)``: the current, at the nearest water where a
+    point is on land (an intermediate Runge–Kutta point may stray past the coast) and at the
+    domain's edge beyond it."""
+
+    def vel_many(pts, t):
+        pts = np.atleast_2d(np.asarray(pts, dtype=float))
+        x = np.clip(pts[:, 0], grid.x[0], grid.x[1])
+        y = np.clip(pts[:, 1], grid.y[0], grid.y[1])
+        u, v = (np.array(c, dtype=float).reshape(-1) for c in flow.velocity(x, y, t))
+        bad = ~(np.isfinite(u) & np.isfinite(v))
+        if bad.any() and grid.land is not None:
+            w = into_water_many(grid, np.stack([x[bad], y[bad]], axis=1))
+            u2, v2 = (np.array(c, dtype=float).reshape(-1) for c in flow.velocity(w[:, 0], w[:, 1], t))
+            u[bad], v[bad] = u2, v2
+        return np.stack([u, v], axis=1)
+
+    def vel(p, t):
+        x = min(max(p[0], grid.x[0]), grid.x[1])
+        y = min(max(p[1], grid.y[0]), grid.y[1])
+        out = np.array(flow.velocity_at(x, y, t))
+        if not np.isfinite(out).all() and grid.land is not None:
+            x, y = into_water_many(grid, np.array([[x, y]]))[0]
+            out = np.array(flow.velocity_at(x, y, t))
+        return out
+
+    return vel, vel_many
+
+
+def _joined(disc, w, flow, speed, name, coast):
+    """The walk joined to the start front's characteristic: the polyline from the start and the
+    times of its points. Where the walk met the front's set later than the front (it is behind
+    it by then), the characteristic is taken slower, to reach the walk on its time; where it is
+    a little ahead of the front, a straight stretch from the nearest ray's end joins it, flown at
+    the vehicle's speed, and the walk's times are as much later."""
+    b = np.asarray(w.xy[-1], dtype=float)
+    walk_xy = np.array(w.xy[::-1])
+    walk_t = np.array(w.t[::-1])
+    if np.isfinite(w.t_start_front) and w.t_start_front > disc.t0:
+        ray_t, ray_xy, _ = disc.track_until(b, float(w.t_start_front))
+        t0 = ray_t[0]
+        if walk_t[0] > ray_t[-1]:  # behind the front: slower on the characteristic
+            ray_t = t0 + (ray_t - t0) * (walk_t[0] - t0) / (ray_t[-1] - t0)
+        shift = max(ray_t[-1] - walk_t[0], 0.0)
+        return np.concatenate([ray_xy[:-1], walk_xy]), np.concatenate([ray_t[:-1], walk_t + shift])
+    ray_t, ray_xy, _ = disc.track(b)
+    if not coast.clear(ray_xy[-1], b)[0]:
         raise BacktrackFailure(
-            f"route {name!r}: backtracking from the goal reached the start front's time "
-            f"{t_disc:g} {gap / cell:.1f} cells away from that front (at ({ps[-1][0]:g}, "
-            f"{ps[-1][1]:g})); the arrival-time field cannot be followed there (a passage "
-            "narrower than the grid resolves?): refine the grid")
-    b = ps[-1]
-    if signed_distance(disc.polygon, b[None])[0] <= 0.0:
-        # the point lies inside the start front: the ray that reaches it, cut there
-        ray_t, ray_xy, _ = disc.track_until(b, float(disc.arrival(b[:1], b[1:])[0]))
-        join = [ray_t[-1] - ray_t[-2]]
+            f"route {name!r}: walked back from the goal, the route reaches the start's time at "
+            f"({b[0]:g}, {b[1]:g}), outside the start front and beyond the coast from it: the "
+            "arrival-time field cannot be followed there (a passage narrower than the grid "
+            "resolves?): refine the grid")
+    if float(np.hypot(*(b - ray_xy[-1]))) <= 1e-9 * max(float(np.hypot(*b)), 1.0):
+        t_b = ray_t[-1]
         ray_t, ray_xy = ray_t[:-1], ray_xy[:-1]
     else:
-        # outside it (the front lies there to the solve's accuracy, never more than MAX_GAP
-        # cells off): from the ray ending nearest it, on along its normal as the front moves
-        # there, at F + V·n; where the front cannot move that way (a current stronger than the
-        # vehicle, the point on the front's upstream side), by the quickest straight leg from
-        # the front to the first backtracked point the vehicle can reach in a straight line
-        ray_t, ray_xy, _ = disc.track(b)
-        d = b - ray_xy[-1]
-        gap = float(np.hypot(*d))
-        u, v = vel(ray_xy[-1], t_disc)
-        rate = F + (d[0] * u + d[1] * v) / gap if gap > 0 else F
-        if gap <= 1e-9 * cell:
-            join = [t_disc - ray_t[-2]]
-            ray_t, ray_xy = ray_t[:-1], ray_xy[:-1]
-        elif rate > 0:
-            join = [gap / rate]
-        else:
-            k, r = _reachable_join(disc.polygon, ps, vel, t_disc, F)
-            ray_t, ray_xy, _ = disc.track(r)
-            ps, ts, steps = ps[:len(ps) - k], ts[:len(ts) - k], steps[:len(steps) - k]
-            join = [np.nan]
-    xy = np.concatenate([ray_xy, np.array(ps[::-1])])
-    durations = np.concatenate([np.diff(ray_t), join, steps[::-1]])
-    return done(xy, unique, durations, np.concatenate([ray_t, np.array(ts[::-1])]))
+        try:
+            t_b = fly(np.array([ray_xy[-1], b]), float(ray_t[-1]), speed, flow, name=name)[0][-1]
+        except BacktrackFailure:  # (not held: the schedule then tells the speed it needs)
+            t_b = float(ray_t[-1]) + float(np.hypot(*(b - ray_xy[-1]))) / speed
+    shift = max(t_b - walk_t[0], 0.0)
+    return np.concatenate([ray_xy, walk_xy]), np.concatenate([ray_t, walk_t + shift])

@@ -24,7 +24,7 @@ import numpy as np
 
 from oceanreach.errors import BacktrackFailure, FlowError
 
-__all__ = ["TOLERANCE", "flight_check", "fly", "implied_speed_ratio"]
+__all__ = ["TOLERANCE", "flight_check", "fly", "implied_speed_ratio", "kept_on_time", "water_speed"]
 
 #: at most this many evaluations of the current at a stretch's middle, each at the time the
 #: previous one puts the vehicle there
@@ -49,27 +49,14 @@ def _ground(d, u, v, speed):
     return s, np.arctan2(s * d[1] - v, s * d[0] - u)
 
 
-def fly(xy: np.ndarray, t_start: float, speed, flow, *, name: str = "route", durations=None,
-        planned=None, full: float | None = None, return_speeds: bool = False):
+def fly(xy: np.ndarray, t_start: float, speed, flow, *, name: str = "route",
+        full: float | None = None, return_speeds: bool = False):
     """Times (n,) and headings (n,) of a vehicle flying the polyline ``xy`` (n, 2) from
     ``t_start`` at ``speed`` through the water (a number, or an array (n - 1,) per stretch).
 
-    ``durations`` (n - 1,), optional: for stretches that were integrated (a characteristic
-    followed at full speed with the heading turning along it: the start front's rays, the
-    backtracking's own steps), how long that took, NaN for the others. Such a stretch whose chord
-    cannot be held (in a strongly sheared current the chord of a curved track can leave the cone
-    of directions the vehicle can hold) is flown as integrated, in that time.
-
-    ``planned`` (n,), optional: the times the planner put the points at. A stretch that can be
-    neither held nor was integrated takes its planned time (in a current several times the
-    vehicle's speed, a correction the backtracking made can leave such a stretch: its implied
-    speed through the water, more than the vehicle's, is then what ``implied_speed_ratio``
-    reports); without them it is an error.
-
     ``full``, optional: the vehicle's full speed, when ``speed`` is less (slowed to arrive at a
-    given time): a stretch the current does not let it hold at ``speed`` is flown at ``full``
-    (``durations`` and ``planned`` are then those of the full speed). ``return_speeds``: also
-    return the speed each stretch was flown at (n - 1,).
+    given time): a stretch the current does not let it hold at ``speed`` is flown at ``full``.
+    ``return_speeds``: also return the speed each stretch was flown at (n - 1,).
 
     Each stretch is flown at the heading that holds it, which is the heading at its middle
     time; the schedule at the points (``Route.heading``, interpolated linearly in time) is the
@@ -79,17 +66,18 @@ def fly(xy: np.ndarray, t_start: float, speed, flow, *, name: str = "route", dur
     Raises
     ------
     BacktrackFailure
-        When a stretch has no positive ground speed: the current along it is stronger than the
-        vehicle (the plan is wrong there).
+        When a stretch cannot be held: the current across it is stronger than the vehicle, or
+        so strong against it that it would pass after the currents end (the plan is wrong
+        there).
     """
     try:
-        return _fly(xy, t_start, speed, flow, name, durations, planned, full, return_speeds)
+        return _fly(xy, t_start, speed, flow, name, full, return_speeds)
     except FlowError as exc:
         raise BacktrackFailure(f"route {name!r}: flown at its speed, it would still be under way "
                                f"when the currents end ({exc})") from None
 
 
-def _fly(xy, t_start, speed, flow, name, durations, planned, full, return_speeds):
+def _fly(xy, t_start, speed, flow, name, full, return_speeds):
     xy = np.asarray(xy, dtype=float)
     n = xy.shape[0]
     speeds = np.broadcast_to(np.asarray(speed, dtype=float), (max(n - 1, 0),))
@@ -111,17 +99,6 @@ def _fly(xy, t_start, speed, flow, name, durations, planned, full, return_speeds
         if not np.isfinite(s) and full is not None and full > F:
             F = used[k] = float(full)  # where the current demands it, at full speed
             s, h, u, v = _held(a, mid, d, L, t[k], F, flow)
-        dur = np.nan
-        if not np.isfinite(s) and durations is not None and np.isfinite(durations[k]) \
-                and durations[k] > 0:
-            dur = float(durations[k])
-        elif not np.isfinite(s) and planned is not None and planned[k + 1] > planned[k]:
-            dur = float(planned[k + 1] - planned[k])
-        if np.isfinite(dur):
-            u, v = flow.velocity_at(mid[0], mid[1], t[k] + 0.5 * dur)
-            t[k + 1] = t[k] + dur
-            heading[k] = np.arctan2((b[1] - a[1]) / dur - v, (b[0] - a[0]) / dur - u)
-            continue
         if not np.isfinite(s):
             raise BacktrackFailure(
                 f"route {name!r}: the stretch from ({a[0]:g}, {a[1]:g}) to ({b[0]:g}, {b[1]:g}) "
@@ -158,12 +135,54 @@ def _held(a, mid, d, L, t, F, flow):
     return s, h, u, v
 
 
+def _water_velocity(a, b, ta, tb, flow):
+    # the velocity through the water that takes the vehicle from a at ta to b at tb: the ground
+    # displacement minus the water's own under it (the current along the stretch, Simpson's
+    # rule), over the duration
+    m = 0.5 * (a + b)
+    ua, va = flow.velocity_at(a[0], a[1], ta)
+    um, vm = flow.velocity_at(m[0], m[1], 0.5 * (ta + tb))
+    ub, vb = flow.velocity_at(b[0], b[1], tb)
+    dt = tb - ta
+    return ((b[0] - a[0]) / dt - (ua + 4.0 * um + ub) / 6.0,
+            (b[1] - a[1]) / dt - (va + 4.0 * vm + vb) / 6.0)
+
+
+def water_speed(a, b, ta: float, tb: float, flow) -> float:
+    """The speed through the water that takes a vehicle from ``a`` at ``ta`` to ``b`` at
+    ``tb`` on a straight stretch (inf when ``tb <= ta``)."""
+    if not tb > ta:
+        return float("inf")
+    return float(np.hypot(*_water_velocity(np.asarray(a, float), np.asarray(b, float), ta, tb, flow)))
+
+
+def kept_on_time(xy: np.ndarray, t: np.ndarray, flow):
+    """The headings (n,) and speeds through the water (n,) that take a vehicle along the
+    polyline ``xy`` at the times ``t``: on each stretch the velocity through the water that
+    covers it in its time (the current integrated along it, as :func:`implied_speed_ratio`
+    measures it); the schedule at the points as :func:`fly` gives it (the mean of the two
+    stretches' headings), ``speeds[k]`` that of the stretch from point k (the last repeated)."""
+    xy = np.asarray(xy, dtype=float)
+    t = np.asarray(t, dtype=float)
+    n = len(t)
+    w = np.array([_water_velocity(xy[k], xy[k + 1], t[k], t[k + 1], flow) for k in range(n - 1)])
+    heading = np.arctan2(w[:, 1], w[:, 0])
+    speeds = np.hypot(w[:, 0], w[:, 1])
+    c, s = np.cos(heading), np.sin(heading)
+    at = np.empty(n)
+    at[0], at[-1] = heading[0], heading[-1]
+    if n > 2:
+        at[1:-1] = np.arctan2(s[:-1] + s[1:], c[:-1] + c[1:])
+    return at, np.append(speeds, speeds[-1])
+
+
 def implied_speed_ratio(t: np.ndarray, xy: np.ndarray, flow, speed, stretch: float) -> float:
     """The largest speed through the water, as a multiple of ``speed`` (a number, or a function
-    of time: the speed scheduled at the stretch's start), that the route's own times imply over
-    any stretch of at least ``stretch`` (length) along it: the ground displacement over the
-    stretch minus the water's own displacement under the vehicle (the current integrated along
-    the route, Simpson's rule on each straight leg between two points), over its duration.
+    of time: the speed scheduled from each point on, averaged over the stretch in time), that the
+    route's own times imply over any stretch of at least ``stretch`` (length) along it: the
+    ground displacement over the stretch minus the water's own displacement under the vehicle
+    (the current integrated along the route, Simpson's rule on each straight leg between two
+    points), over its duration.
 
     For a route flown at its speed this is at most 1 (the mean of vectors of length F is no
     longer than F) up to the quadrature's error. (The current at the stretch's middle alone,
@@ -184,6 +203,9 @@ def implied_speed_ratio(t: np.ndarray, xy: np.ndarray, flow, speed, stretch: flo
                     dtype=float)
     legs = np.diff(t)[:, None] * (ends[:-1] + 4.0 * mids + ends[1:]) / 6.0
     water = np.concatenate([np.zeros((1, 2)), np.cumsum(legs, axis=0)])
+    # the speed the vehicle flies at, summed over time from the start (each leg's from its start)
+    flown = np.concatenate([[0.0], np.cumsum(np.asarray(speed_at(t[:-1]), dtype=float)
+                                               * np.ones(len(t) - 1) * np.diff(t))])
     s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(xy, axis=0).T))])
     worst = 0.0
     j = 0
@@ -194,7 +216,7 @@ def implied_speed_ratio(t: np.ndarray, xy: np.ndarray, flow, speed, stretch: flo
         if j >= len(t):
             break
         through = (xy[j] - xy[i] - (water[j] - water[i])) / (t[j] - t[i])
-        ratio = float(np.hypot(*through)) / float(speed_at(t[i]))
+        ratio = float(np.hypot(*through)) / ((flown[j] - flown[i]) / (t[j] - t[i]))
         if not np.isfinite(ratio):  # (no current known under the route: not flyable as far as known)
             return float("inf")
         worst = max(worst, ratio)

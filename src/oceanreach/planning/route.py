@@ -24,10 +24,11 @@ class Route:
         Heading (direction of the vehicle's own velocity relative to the water) at ``t``, in
         radians counter-clockwise from +x.
     speed : float
-        Speed through the water (the vehicle always goes at full speed on an optimal route).
+        The vehicle's speed through the water (its full speed).
     speeds : ndarray, shape (n,), or None
         A speed schedule, for routes that go slower than ``speed`` in places (a formation's
-        vehicles that slow down to keep the pattern, Remark 3): ``speeds[k]`` is the speed
+        vehicles that slow down to keep the pattern, Remark 3; a route kept on the front's
+        timing, to meet a tidal current when the front did): ``speeds[k]`` is the speed
         through the water from ``t[k]`` to ``t[k + 1]``. None: ``speed`` throughout.
     start, goal : (float, float)
     t0 : float

@@ -21,7 +21,7 @@ import shapely
 import oceanreach as orc
 from oceanreach.corners import convex_corners
 from oceanreach.errors import BacktrackFailure
-from oceanreach.planning.fly import implied_speed_ratio
+from oceanreach.planning.fly import fly, implied_speed_ratio
 from oceanreach.planning.taut import pulled_taut
 from support.exact_walls import ground_speed, leg_time, shortest_time
 
@@ -139,3 +139,23 @@ def test_a_point_repeated_is_one_point_and_keeps_the_time_spent():
     np.testing.assert_array_equal(out, [[0, 0], [1, 0], [2, 0], [3, 0]])
     assert merged.sum() == durations.sum()
     assert np.all(np.hypot(*np.diff(out, axis=0).T) > 0)
+
+
+def test_a_polyline_kept_on_slower_times_needs_the_exact_speeds():
+    """On given times the speed through the water of each straight stretch in a uniform current
+    is |d / Δt − U|, and the route then implies exactly its own schedule (ratio 1)."""
+    from oceanreach.planning.fly import kept_on_time
+
+    U = np.array([0.1, 0.05])
+    flow = orc.flows.Uniform(u=U[0], v=U[1])
+    xy = np.array([[0.0, 0.0], [0.3, 0.1], [0.5, 0.45], [0.9, 0.5]])
+    t_full, _ = fly(xy, 0.0, 1.0, flow)
+    t = 1.5 * t_full  # slower than it could
+    heading, speeds = kept_on_time(xy, t, flow)
+    w = np.diff(xy, axis=0) / np.diff(t)[:, None] - U
+    np.testing.assert_allclose(speeds[:-1], np.hypot(*w.T), rtol=1e-12)
+    np.testing.assert_allclose(np.cos(heading[0]), w[0, 0] / np.hypot(*w[0]), rtol=1e-12)
+    assert (speeds < 1.0).all()
+    ratio = implied_speed_ratio(t, xy, flow, lambda s: np.interp(s, t[:-1], speeds[:-1]),
+                                0.0)
+    assert ratio == pytest.approx(1.0, abs=1e-9)
