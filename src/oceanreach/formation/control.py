@@ -488,7 +488,10 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
             ends = fronts[k].points if tracks is None else tracks[k][:, -1]
             i = int(np.flatnonzero((ends == z).all(axis=1))[0])
             if (k, i) not in segs:
-                segs[(k, i)] = fronts[k].segment(i, z, name=f"follower-{k + 1}")
+                try:
+                    segs[(k, i)] = fronts[k].segment(i, z, name=f"follower-{k + 1}")
+                except BacktrackFailure:  # no segment to it the follower can fly
+                    segs[(k, i)] = None
             return i, segs[(k, i)]
 
         def run(lo, hi, L=L, L_track=L_track, fronts=fronts, tracks=tracks, keep=keep, tie=tie,
@@ -510,14 +513,18 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
                 true = []
                 for k in range(len(fronts)):
                     i, seg = segment_of(k, res.points[k])
-                    pos = seg.position_at(sub)
-                    pos[-1] = tracks[k][i, -1]  # (the point itself)
+                    if seg is None:  # (a point no segment reaches: out of the search)
+                        pos = np.full_like(tracks[k][i], np.nan)
+                    else:
+                        pos = seg.position_at(sub)
+                        pos[-1] = tracks[k][i, -1]  # (the point itself)
                     true.append((i, pos))
                 if _within(np.stack([L_track, *(p for _, p in true)], axis=1), lo, hi):
                     return res
                 for k, (i, pos) in enumerate(true):
                     tracks[k][i] = pos
-            known = [sorted(i for (q, i) in segs if q == k) for k in range(len(fronts))]
+            known = [sorted(i for (q, i), s in segs.items() if q == k and s is not None)
+                     for k in range(len(fronts))]
             return finder(score, L, [tracks[k][known[k], -1] for k in range(len(fronts))], lo, hi,
                           keep=keep, tie=tie, tracks=[tracks[k][known[k]] for k in range(len(fronts))],
                           leader_track=L_track)
@@ -536,7 +543,10 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
                 def verified(j, lead=lead, sub=sub, run=run):
                     # the pattern along the leader's own segment, not its track
                     z = lead.points[j]
-                    seg = lead.segment(j, z, name="leader")
+                    try:
+                        seg = lead.segment(j, z, name="leader")
+                    except BacktrackFailure:  # a point the leader has no segment to it can fly
+                        return None
                     res_z = run(d_min, d_max, L=z, L_track=seg.position_at(sub), tie=0.0) if along \
                         else run(d_min, d_max, L=z)
                     return (seg, res_z) if res_z.points is not None else None
@@ -603,6 +613,10 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
                 events[-1].update({"relaxed_d_min": lo, "relaxed_d_max": hi})
         for k in range(len(fronts)):
             seg = segment_of(k, res.points[k])[1]
+            if seg is None:
+                raise FormationInfeasible(
+                    f"at t = {t_next:g} follower-{k + 1} has no segment it can fly to the point "
+                    f"chosen for it, ({res.points[k][0]:g}, {res.points[k][1]:g}): refine the grid")
             if obstacles:  # every segment is checked against every obstacle (loudly)
                 seg = replace(seg, clearances=check_clearance(seg, obstacles, grid))
             segments[k].append(seg)

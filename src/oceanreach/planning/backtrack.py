@@ -425,15 +425,21 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
     # (walked again from the goal later by as much where the walk ran ahead of the front; the
     # one least ahead is joined to the front as it is, the walk's times later by as much)
     walks = []
+    through = False  # on past the start front's time (where it is beyond the coast from the walk)
     for _ in range(WALKS):
         try:
-            w = walk.run(goal, t_goal, first, towards)
+            w = walk.run(goal, t_goal, first, towards, through)
         except BacktrackFailure as exc:
             raise BacktrackFailure(f"route {name!r}: {exc}") from None
         except FlowError as exc:  # (walked again later, past the currents' end)
             raise BacktrackFailure(f"route {name!r}: flown at its speed, it would still be under "
                                    f"way when the currents end ({exc})") from None
         walks.append(w)
+        if not through and not np.isfinite(w.t_start_front) and \
+                not coast.clear(disc.track(w.xy[-1])[1][-1], w.xy[-1])[0]:
+            through = True  # (the same walk, on until it meets the start front's set)
+            walks.pop()
+            continue
         if w.ahead is None or w.ahead <= AHEAD_STEPS * step:
             break
         t_goal += w.ahead

@@ -355,10 +355,11 @@ class Walk:
         return True, td
 
     # ----------------------------------------------------------------- the walk
-    def run(self, goal, t_goal: float, first=None, towards=None) -> Walked:
+    def run(self, goal, t_goal: float, first=None, towards=None, through: bool = False) -> Walked:
         """The walk back from ``goal`` at ``t_goal``; ``first``: the heading of the first step
         (a goal on a ridge of T: the side reached first); ``towards``: the direction to take
-        where the field gives none at the goal."""
+        where the field gives none at the goal; ``through``: on past the start front's time
+        until the walk meets its set (where it is outside it then with the coast between)."""
         p = np.array(goal, dtype=float)
         t = float(t_goal)
         n_prev = first if first is not None else self.normal(p, t, towards)
@@ -375,7 +376,7 @@ class Walk:
                     out.ahead = td - t
                     out.where = lead_since if lead_since is not None else p.copy()
                 return out
-            if t <= self.t_disc:
+            if t <= self.t_disc and (not through or t - self.t0 <= 1e-9 * (self.t_disc - self.t0)):
                 # the start front's time passed, outside its set: ahead of the front (by at
                 # least as much)
                 out.ahead = max(s_p if np.isfinite(s_p) else self.t_disc, self.t_disc) - t
