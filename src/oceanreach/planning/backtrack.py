@@ -419,13 +419,26 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
         ray_t, xy, _ = disc.track_until(goal, float(arrival_time))
         return done(xy, ray_t)
     first, unique = _ridge_branch(result, field, goal, float(arrival_time))
-    walk = Walk(result, field, levels, step, vel, vel_many)
     towards = np.asarray(goal, dtype=float) - np.asarray(result.start, dtype=float)
     towards = towards / max(float(np.hypot(*towards)), 1e-300)
-    # (walked again from the goal later by as much where the walk ran ahead of the front; the
-    # one least ahead is joined to the front as it is, the walk's times later by as much)
+    try:
+        walk = Walk(result, field, levels, step, vel, vel_many)
+        return done(*_walked(walk, disc, coast, goal, t_goal, first, towards, step, flow, F, name),
+                    unique)
+    except BacktrackFailure:
+        # walked again on its own time only (where keeping the front's timing led it where it
+        # cannot be joined to the start or flown)
+        walk = Walk(result, field, levels, step, vel, vel_many, behind=np.inf)
+        return done(*_walked(walk, disc, coast, goal, t_goal, first, towards, step, flow, F, name),
+                    unique)
+
+
+def _walked(walk, disc, coast, goal, t_goal, first, towards, step, flow, F, name):
+    """The walk from the goal (walked again later where it runs ahead of the front, on past
+    the start front's time where that is beyond the coast from it), joined to the start front:
+    ``(xy, times)``."""
     walks = []
-    through = False  # on past the start front's time (where it is beyond the coast from the walk)
+    through = False
     for _ in range(WALKS):
         try:
             w = walk.run(goal, t_goal, first, towards, through)
@@ -436,7 +449,7 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
                                    f"way when the currents end ({exc})") from None
         walks.append(w)
         if not through and not np.isfinite(w.t_start_front) and \
-                not coast.clear(disc.track(w.xy[-1])[1][-1], w.xy[-1])[0]:
+                _visible_ray(disc, coast, w.xy[-1]) is None:
             through = True  # (the same walk, on until it meets the start front's set)
             walks.pop()
             continue
@@ -445,12 +458,10 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
         t_goal += w.ahead
     w = min(walks, key=lambda w: 0.0 if w.ahead is None else w.ahead)
     try:
-        xy, times = _joined(disc, w, flow, F, name, coast)
-        return done(xy, times, unique)
+        return _joined(disc, w, flow, F, name, coast)
     except FlowError as exc:  # (a walk taken later, past the currents' end)
         raise BacktrackFailure(f"route {name!r}: flown at its speed, it would still be under way "
                                f"when the currents end ({exc})") from None
-
 
 def _currents(grid, flow):
     """``vel(p, t)`` and ``vel_many(points, t)``: the current, at the nearest water where a
@@ -481,6 +492,21 @@ def _currents(grid, flow):
     return vel, vel_many
 
 
+def _visible_ray(disc, coast, b):
+    """``(times, points)`` of the start front's ray ending nearest ``b`` whose end sees ``b``
+    across the water; None when no ray's end sees it."""
+    ray_t, ray_xy, _ = disc.track(b)
+    if coast.clear(ray_xy[-1], b)[0]:
+        return ray_t, ray_xy
+    poly = disc.polygon
+    order = np.argsort(np.hypot(*(poly - b).T))
+    seen = coast.clear(poly[order], np.broadcast_to(b, (len(order), 2)))
+    if not seen.any():
+        return None
+    ray_t, ray_xy, _ = disc.track(poly[order[int(np.argmax(seen))]])
+    return ray_t, ray_xy
+
+
 def _joined(disc, w, flow, speed, name, coast):
     """The walk joined to the start front's characteristic: the polyline from the start and the
     times of its points. Where the walk met the front's set later than the front (it is behind
@@ -497,13 +523,14 @@ def _joined(disc, w, flow, speed, name, coast):
             ray_t = t0 + (ray_t - t0) * (walk_t[0] - t0) / (ray_t[-1] - t0)
         shift = max(ray_t[-1] - walk_t[0], 0.0)
         return np.concatenate([ray_xy[:-1], walk_xy]), np.concatenate([ray_t[:-1], walk_t + shift])
-    ray_t, ray_xy, _ = disc.track(b)
-    if not coast.clear(ray_xy[-1], b)[0]:
+    ray = _visible_ray(disc, coast, b)
+    if ray is None:
         raise BacktrackFailure(
             f"route {name!r}: walked back from the goal, the route reaches the start's time at "
             f"({b[0]:g}, {b[1]:g}), outside the start front and beyond the coast from it: the "
             "arrival-time field cannot be followed there (a passage narrower than the grid "
             "resolves?): refine the grid")
+    ray_t, ray_xy = ray
     if float(np.hypot(*(b - ray_xy[-1]))) <= 1e-9 * max(float(np.hypot(*b)), 1.0):
         t_b = ray_t[-1]
         ray_t, ray_xy = ray_t[:-1], ray_xy[:-1]

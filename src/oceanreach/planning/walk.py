@@ -88,12 +88,14 @@ class Walk:
     level set φ(·, s); ``vel(p, t)`` and ``vel_many(points, t)``: the current (at the nearest
     water where a point is on land)."""
 
-    def __init__(self, result, field, levels: bool, step: float, vel, vel_many):
+    def __init__(self, result, field, levels: bool, step: float, vel, vel_many,
+                 behind: float | None = None):
         self.grid, self.disc, self.flow = result.grid, result.disc, result.flow
         self.F, self.t0 = float(result.speed), float(result.t0)
         self.t_disc = float(self.disc.t0 + self.disc.tau)
         self.obstacles = tuple(result.obstacles)
         self.field, self.levels, self.step = field, levels, float(step)
+        self.behind = BEHIND if behind is None else float(behind)  # (steps)
         self.vel, self.vel_many = vel, vel_many
         coast = self.grid.coast
         self.coast_args = (coast.edges, coast.ptr, coast.idx, coast.land, self.grid._geom)
@@ -292,7 +294,7 @@ class Walk:
         the water no more than its own (the route keeps the front's timing, which decides what
         the currents are when it meets them)."""
         t_q = t - h
-        extra = t_q - max(s_q + BEHIND * self.step, self.t0)
+        extra = t_q - max(s_q + self.behind * self.step, self.t0)
         if not extra > 0.0:
             return t_q
         for f in SLOWER:
