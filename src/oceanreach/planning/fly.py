@@ -6,9 +6,11 @@ its speed through the water F. On a stretch ``a → b`` in the current V the gro
 
     s = d̂·V + √(F² − |V|² + (d̂·V)²),        heading ĥ = (s d̂ − V) / F,
 
-and the stretch takes ``|b − a| / s``, the current taken at the stretch's middle (the middle in
-time found by fixed-point iteration, at most ``MIDDLE_ITERATIONS`` evaluations: second order in
-the stretch's length).
+and the stretch takes ``τ = |b − a| / s``, V the current along it as the vehicle passes (Simpson's
+rule on its two ends and its middle, each at the time the vehicle is there: a fixed point in τ,
+found in at most ``MIDDLE_ITERATIONS`` rounds). :func:`implied_speed_ratio` integrates the current
+along a route the same way, so that a polyline flown here implies exactly its speed through the
+water on every stretch.
 
 In a current stronger than the vehicle the directions it can hold over ground are a cone, and an
 optimal route runs along its edge (the heading square to the current), where round-off alone can
@@ -26,8 +28,8 @@ from oceanreach.errors import BacktrackFailure, FlowError
 
 __all__ = ["TOLERANCE", "flight_check", "fly", "implied_speed_ratio", "kept_on_time", "water_speed"]
 
-#: at most this many evaluations of the current at a stretch's middle, each at the time the
-#: previous one puts the vehicle there
+#: at most this many rounds of the current along a stretch (its middle and end), each at the times
+#: the previous one puts the vehicle there
 MIDDLE_ITERATIONS = 6
 
 #: the largest speed through the water, as a multiple of the vehicle's, that a stretch at the edge
@@ -94,11 +96,10 @@ def _fly(xy, t_start, speed, flow, name, full, return_speeds):
                                    f"({a[0]:g}, {a[1]:g}), t = {t[k]:g}")
         d = d / L
         F = float(speeds[k])
-        mid = 0.5 * (a + b)
-        s, h, u, v = _held(a, mid, d, L, t[k], F, flow)
+        s, h, u, v = _held(a, b, d, L, t[k], F, flow)
         if not np.isfinite(s) and full is not None and full > F:
             F = used[k] = float(full)  # where the current demands it, at full speed
-            s, h, u, v = _held(a, mid, d, L, t[k], F, flow)
+            s, h, u, v = _held(a, b, d, L, t[k], F, flow)
         if not np.isfinite(s):
             raise BacktrackFailure(
                 f"route {name!r}: the stretch from ({a[0]:g}, {a[1]:g}) to ({b[0]:g}, {b[1]:g}) "
@@ -115,20 +116,26 @@ def _fly(xy, t_start, speed, flow, name, full, return_speeds):
     return (t, at, used) if return_speeds else (t, at)
 
 
-def _held(a, mid, d, L, t, F, flow):
-    # ground speed and heading of the stretch from a along d (length L, middle mid) leaving at
-    # t at speed F, with the current at its middle at the time the vehicle passes it (a fixed
-    # point: that time depends on the ground speed the current there gives); NaN if not held
-    u, v = flow.velocity_at(a[0], a[1], t)
+def _held(a, b, d, L, t, F, flow):
+    # ground speed and heading of the stretch a → b (direction d, length L) leaving at t at
+    # speed F, the current the mean along it as the vehicle passes (Simpson's rule, the middle
+    # and the end at the times the vehicle is there: a fixed point in the stretch's duration);
+    # NaN if not held
+    ua, va = flow.velocity_at(a[0], a[1], t)
+    mid = 0.5 * (a + b)
+    u, v = ua, va
     s, h = _ground(d, u, v, F)
     for _ in range(MIDDLE_ITERATIONS):
         if not np.isfinite(s):
             break
         s_before = s
+        tau = L / s
         try:
-            u, v = flow.velocity_at(mid[0], mid[1], t + 0.5 * L / s)
+            um, vm = flow.velocity_at(mid[0], mid[1], t + 0.5 * tau)
+            ub, vb = flow.velocity_at(b[0], b[1], t + tau)
         except FlowError:  # so slow over ground that the vehicle would pass after the currents end
             return np.nan, np.nan, u, v
+        u, v = (ua + 4.0 * um + ub) / 6.0, (va + 4.0 * vm + vb) / 6.0
         s, h = _ground(d, u, v, F)
         if abs(s - s_before) <= 1e-12 * s:
             break

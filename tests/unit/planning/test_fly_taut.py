@@ -6,8 +6,11 @@ Exact solutions:
   (d̂·U)²), at the heading (s d̂ − U) / F (support/exact_walls.py);
 * in the steady shear V = (α y, 0) a stretch from (x0, y0) to (x1, y1) at constant heading has
   ground velocity (F cos θ + α y, F sin θ): along the straight stretch y(τ) runs linearly, so its
-  mean current is the current at the middle point exactly (the middle-point rule of ``fly`` is
-  exact for a current linear in space and steady);
+  mean current is the current at the middle point exactly (Simpson's rule of ``fly`` is exact
+  for a current linear in space and steady);
+* in a current uniform in space, V(t) = A (cos ωt, ½ sin ωt), a vehicle at a constant heading
+  from a reaches b = a + F ĥ T + ∫₀ᵀ V dt: the straight stretch a → b takes T exactly, and the
+  error of Simpson's rule for ∫V is O(T⁵);
 * among polygons in a uniform current the fastest route is the shortest path through their
   vertices in the norm |d| / s(d̂) (support/exact_walls.py).
 """
@@ -60,6 +63,35 @@ def test_a_stretch_in_a_linear_shear_is_timed_exactly():
     y1 = F * np.sin(theta) * tau
     t, _ = orc.planning.fly.fly(np.array([[0.0, 0.0], [x1, y1]]), 0.0, F, Shear(alpha))
     assert t[1] == pytest.approx(tau, rel=1e-13)
+
+
+class Turning:
+    """V(t) = A (cos ωt, ½ sin ωt), uniform in space."""
+
+    A, omega = 0.3, 2.0
+
+    def velocity_at(self, x, y, t):
+        return self.A * np.cos(self.omega * t), 0.5 * self.A * np.sin(self.omega * t)
+
+    def integral(self, t0, t1):
+        w = self.omega
+        return (self.A / w * (np.sin(w * t1) - np.sin(w * t0)),
+                -0.5 * self.A / w * (np.cos(w * t1) - np.cos(w * t0)))
+
+
+def test_a_stretch_in_a_turning_current_is_timed_to_fourth_order():
+    # (a heading along which the error's leading term, ∝ ĥ·d⁴V/dt⁴, does not vanish nearby)
+    F, theta, t0 = 0.5, 1.0, 0.4
+    flow = Turning()
+    durations = np.array([0.4, 0.2, 0.1, 0.05])
+    errors = []
+    for T in durations:
+        wx, wy = flow.integral(t0, t0 + T)
+        b = np.array([F * np.cos(theta) * T + wx, F * np.sin(theta) * T + wy])
+        t, _ = orc.planning.fly.fly(np.array([[0.0, 0.0], b]), t0, F, flow)
+        errors.append(abs(t[1] - t0 - T))
+    order = np.polyfit(np.log(durations), np.log(errors), 1)[0]
+    assert 4.9 < order < 5.1  # the time of one stretch, O(T⁵): fourth order along a route
 
 
 def test_a_stretch_against_a_current_stronger_than_the_vehicle_cannot_be_flown():
