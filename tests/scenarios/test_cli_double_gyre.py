@@ -10,6 +10,7 @@ import xarray as xr
 
 from oceanreach.cli.main import main
 from oceanreach.io.outputs import read_fronts
+from support.cf import cf_verdict
 
 SMALL = ["--set", "domain.cells=[81, 41]"]
 
@@ -61,6 +62,15 @@ def test_netcdf_arrival_time_and_fronts(run):
         pts = np.vstack(f["lines"])
         got = _bilinear(x, y, a, pts)
         assert np.max(np.abs(got - f["t"])) < 1e-9 * max(1.0, f["t"])
+
+
+def test_reach_nc_passes_the_cf_checker(run):
+    _, out = run
+    assert cf_verdict(out / "reach.nc") == {"errors": [], "warnings": []}
+    summary = json.loads((out / "summary.json").read_text())
+    with xr.open_dataset(out / "reach.nc") as ds:
+        assert ds["arrival_time"].attrs["units"] == "1" and ds["x"].attrs["units"] == "1"
+        assert ds["solve_name"].values.tolist() == list(summary["solver"])
 
 
 def _bilinear(x, y, a, pts):

@@ -6,6 +6,7 @@ import json
 import pytest
 
 from oceanreach.cli.main import main
+from support.cf import cf_verdict
 
 
 @pytest.fixture(scope="module", params=["gyre-triangle", "gyre-square"])
@@ -42,3 +43,4 @@ def test_outputs(run):
         rows = list(csv.DictReader(fh))
     assert rows[0]["vehicle"] == f"{group}/leader"
     assert (out / "formation.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert cf_verdict(out / "formations.nc") == {"errors": [], "warnings": []}

@@ -14,6 +14,7 @@ from shapely.geometry import shape
 from oceanreach.cli.main import main
 from oceanreach.geo import testing
 from oceanreach.scenarios import build, validate
+from support.cf import cf_verdict
 
 OPEN_SEA = {
     "name": "open-sea", "units": "SI", "start_date": "2026-02-05T00:00:00Z",
@@ -50,7 +51,10 @@ def test_downstream_time_is_distance_over_speed_plus_current(open_sea):
 def test_geojson_gpx_and_csv_agree_in_lon_lat(open_sea):
     doc = json.loads((open_sea / "routes.geojson").read_text())
     assert doc["type"] == "FeatureCollection"
-    line = next(f for f in doc["features"] if f["geometry"]["type"] == "LineString")
+    (line,) = doc["features"]
+    points = json.loads((open_sea / "points.geojson").read_text())["features"]
+    assert [p["properties"]["role"] for p in points] == ["start", "goal"]
+    assert (open_sea / "routes.kml").read_text().count("<Placemark>") == 3
     geom = shape(line["geometry"])
     assert geom.is_valid and geom.length > 0.9  # degrees of longitude
     lon, lat = np.asarray(line["geometry"]["coordinates"]).T
@@ -69,15 +73,37 @@ def test_geojson_gpx_and_csv_agree_in_lon_lat(open_sea):
     assert abs(float(rows[len(rows) // 2]["bearing"]) - 90.0) < 1.0
     ns = {"g": "http://www.topografix.com/GPX/1/1"}
     gpx = ET.parse(open_sea / "routes.gpx").getroot()
-    pts = gpx.findall("g:trk/g:trkseg/g:trkpt", ns)
+    pts = gpx.findall("g:rte/g:rtept", ns)
     assert len(pts) == len(lon)
     assert float(pts[-1].get("lon")) == pytest.approx(lon[-1], abs=1e-6)
     assert pts[0].find("g:time", ns).text.endswith("Z")
 
 
-def test_netcdf_and_scenario_as_run(open_sea):
-    with xr.open_dataset(open_sea / "reach.nc") as ds:
-        assert ds["arrival_time"].attrs["units"] == "s" and ds["x"].attrs["units"] == "m"
+def test_netcdf_is_cf_and_georeferenced(open_sea):
+    import cf_xarray  # noqa: F401 (the .cf accessor)
+    import rasterio
+
+    path = open_sea / "reach.nc"
+    assert cf_verdict(path) == {"errors": [], "warnings": []}
+    with xr.open_dataset(path) as ds:
+        ds = ds.load()
+    assert ds["x"].attrs["units"] == "m"
+    # times are dates: the route's arrival, read back from the field at the goal's cell
+    s = json.loads((open_sea / "summary.json").read_text())
+    (r,) = s["geographic"]["routes"]
+    lon, lat = ds.cf["longitude"], ds.cf["latitude"]
+    k = np.unravel_index(np.argmin(np.hypot(lon.values - 131.5, lat.values - 13.0)), lon.shape)
+    arrival = ds["arrival_time"].isel(solve=0).values[k]
+    assert abs(arrival - np.datetime64(r["arrival"].removesuffix("Z"))) < np.timedelta64(2, "h")
+    assert ds["t0"].values[0] == np.datetime64("2026-02-05T12:00:00")
+    with rasterio.open(f"netcdf:{path}:arrival_time") as src:  # GDAL places the grid
+        assert src.crs.to_dict()["proj"] == "tmerc"
+        west, south, east, north = src.bounds
+        assert (west, east) == pytest.approx((ds["x"].values[0] - 2000, ds["x"].values[-1] + 2000))
+        assert (south, north) == pytest.approx((ds["y"].values[0] - 2000, ds["y"].values[-1] + 2000))
+
+
+def test_scenario_as_run(open_sea):
     spec = validate(__import__("yaml").safe_load((open_sea / "scenario.yaml").read_text()))
     assert spec.vehicles[0].speed == 0.25 and spec.vehicles[0].start == pytest.approx((130.5, 13.0))
 

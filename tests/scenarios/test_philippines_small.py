@@ -38,7 +38,8 @@ def test_glider_avoids_the_patrols_and_stays_off_land(cache, tmp_path):
         assert v["flight"]["max_speed_ratio"] <= 1.05
     for c in s["comparison"]:
         assert c["delay"] > -0.05 * 86400  # avoiding is never faster, beyond the solver's error
-    assert (out / "routes.geojson").exists() and (out / "routes.gpx").exists()
+    assert all((out / name).exists() for name in ("routes.geojson", "points.geojson", "routes.gpx",
+                                                  "routes.kml"))
     assert (out / "routes.png").read_bytes()[:4] == b"\x89PNG"
 
 

@@ -8,21 +8,22 @@
 Positions come in as lon/lat (:func:`parse_position`), are projected to metres by a
 :class:`LocalProjection` (transverse Mercator centred on the region), planned on a
 :class:`~oceanreach.grid.Grid`, and go back out as lon/lat files (:func:`write_geojson`,
-:func:`write_gpx`). Submodules are imported on first use (pyproj and shapely load only then).
+:func:`write_gpx`, :func:`write_kml`). Submodules are imported on first use (pyproj and shapely
+load only then).
 """
 
 import importlib
 
 __all__ = [
     "LICENCE", "MAX_SCALE_ERROR", "Coastline", "CoastlineDataMissing", "GeoRegion", "LocalProjection",
-    "format_position", "parse_position", "write_geojson", "write_gpx",
+    "format_position", "parse_position", "write_geojson", "write_gpx", "write_kml",
 ]
 
 _WHERE = {
     "LICENCE": "coastline", "Coastline": "coastline", "CoastlineDataMissing": "coastline",
     "GeoRegion": "projection", "LocalProjection": "projection", "MAX_SCALE_ERROR": "projection",
     "format_position": "positions", "parse_position": "positions",
-    "write_geojson": "export", "write_gpx": "export",
+    "write_geojson": "export", "write_gpx": "export", "write_kml": "export",
 }
 
 

@@ -1,4 +1,10 @@
-"""Routes to GeoJSON and GPX, in lon/lat with wall-clock times (UTC).
+"""Routes to GeoJSON, GPX and KML, in lon/lat with wall-clock times (UTC).
+
+GeoJSON: one geometry type per file, as GIS layers have it: the routes (LineStrings) or their
+start and goal points. GPX 1.1: ``<metadata>``, the goals as waypoints, each route as a
+``<rte>`` (what a planned route is in GPX; a track, ``<trk>``, is what was recorded, written
+too on request). KML 2.2: a folder of routes (LineStrings with their TimeSpan) and a folder of
+their starts and goals.
 
 Times: a route's ``t`` is in seconds of model time. ``release`` is the date (UTC) of the
 earliest release ``t0`` among the routes written together; a vertex at time ``t`` is dated
@@ -24,9 +30,10 @@ from oceanreach.geo.projection import LocalProjection
 if TYPE_CHECKING:
     from oceanreach.planning.route import Route
 
-__all__ = ["GPX_NAMESPACE", "MAX_VERTICES", "write_geojson", "write_gpx"]
+__all__ = ["GPX_NAMESPACE", "KML_NAMESPACE", "MAX_VERTICES", "write_geojson", "write_gpx", "write_kml"]
 
 GPX_NAMESPACE = "http://www.topografix.com/GPX/1/1"
+KML_NAMESPACE = "http://www.opengis.net/kml/2.2"
 #: Routes with more vertices than this are thinned (evenly in index, endpoints kept).
 MAX_VERTICES = 2000
 # 1e-6 degree is 0.11 m: the precision RFC 7946 (section 11.2) suggests.
@@ -111,16 +118,17 @@ def _point(lonlat, **properties) -> dict:
 
 
 def write_geojson(path, routes: Route | Sequence[Route], projection: LocalProjection, release,
-                  *, max_vertices: int = MAX_VERTICES) -> dict:
-    """Write routes as a GeoJSON FeatureCollection (RFC 7946: WGS84 lon/lat, 6 decimals).
+                  *, layer: str = "routes", max_vertices: int = MAX_VERTICES) -> dict:
+    """Write routes as a GeoJSON FeatureCollection (RFC 7946: WGS84 lon/lat, 6 decimals) of
+    one geometry type.
 
-    One LineString Feature per route, with properties ``name``, ``speed_m_s``,
-    ``start_lon``, ``start_lat``, ``goal_lon``, ``goal_lat``, ``departure`` and ``arrival``
-    (ISO 8601 UTC), ``duration_s``, ``length_m`` and ``coordTimes`` (one ISO time per vertex,
-    the convention of togeojson and Mapbox), and for a route with a speed schedule
-    ``coordSpeeds_m_s`` (the speed through the water from each vertex on); then a Point
-    Feature for each route's start and goal (properties ``name``, ``route``, ``role``
-    "start"/"goal", ``time``).
+    ``layer="routes"``: one LineString Feature per route, with properties ``name``,
+    ``speed_m_s``, ``start_lon``, ``start_lat``, ``goal_lon``, ``goal_lat``, ``departure`` and
+    ``arrival`` (ISO 8601 UTC), ``duration_s``, ``length_m`` and ``coordTimes`` (one ISO time per
+    vertex, the convention of togeojson and Mapbox), and for a route with a speed schedule
+    ``coordSpeeds_m_s`` (the speed through the water from each vertex on).
+    ``layer="points"``: a Point Feature for each route's start and goal (properties ``name``,
+    ``route``, ``role`` "start"/"goal", ``time``).
 
     Parameters
     ----------
@@ -132,6 +140,7 @@ def write_geojson(path, routes: Route | Sequence[Route], projection: LocalProjec
         The projection of the planning grid (``region.projection``).
     release : numpy.datetime64 or datetime.datetime
         Date of the earliest ``t0`` of the routes (naive values are UTC).
+    layer : "routes" or "points"
     max_vertices : int
         Longer routes are thinned to this many vertices (endpoints kept).
 
@@ -140,9 +149,17 @@ def write_geojson(path, routes: Route | Sequence[Route], projection: LocalProjec
     dict
         The document written.
     """
-    features, points = [], []
+    if layer not in ("routes", "points"):
+        raise InvalidInput(f"layer = {layer!r}: choose 'routes' (lines) or 'points' (starts and goals)")
+    features = []
     for tr in _tracks(routes, projection, release, max_vertices):
         r = tr.route
+        if layer == "points":
+            features.append(_point(tr.start, name=f"{r.name} start", route=str(r.name), role="start",
+                                   time=tr.departure))
+            features.append(_point(tr.goal, name=f"{r.name} goal", route=str(r.name), role="goal",
+                                   time=tr.arrival))
+            continue
         features.append({
             "type": "Feature",
             "geometry": {"type": "LineString",
@@ -157,11 +174,7 @@ def write_geojson(path, routes: Route | Sequence[Route], projection: LocalProjec
                 **({"coordSpeeds_m_s": tr.speeds} if tr.speeds is not None else {}),
             },
         })
-        points.append(_point(tr.start, name=f"{r.name} start", route=str(r.name), role="start",
-                             time=tr.departure))
-        points.append(_point(tr.goal, name=f"{r.name} goal", route=str(r.name), role="goal",
-                             time=tr.arrival))
-    doc = {"type": "FeatureCollection", "features": features + points}
+    doc = {"type": "FeatureCollection", "features": features}
     text = json.dumps(doc, allow_nan=False, ensure_ascii=False) + "\n"
     with atomic_write(path, "wb") as fh:  # bytes: RFC 8259 text is UTF-8 whatever the locale
         fh.write(text.encode("utf-8"))
@@ -174,31 +187,90 @@ def _gpx_lon(lon: float) -> str:
 
 
 def write_gpx(path, routes: Route | Sequence[Route], projection: LocalProjection, release,
-              *, max_vertices: int = MAX_VERTICES) -> None:
+              *, tracks: bool = False, max_vertices: int = MAX_VERTICES) -> None:
     """Write routes as GPX 1.1 (namespace :data:`GPX_NAMESPACE`, ``creator="oceanreach"``).
 
-    A ``<wpt>`` at each goal (with its arrival ``<time>`` and ``<name>``), then one ``<trk>`` per
-    route: ``<name>`` and a ``<trkseg>`` of ``<trkpt lat lon><time>…Z</time></trkpt>``. Parameters
-    as for :func:`write_geojson`; written atomically.
+    ``<metadata>`` (name, description, the routes' bounds), a ``<wpt>`` at each goal (with its
+    arrival ``<time>`` and ``<name>``), then one ``<rte>`` per route: ``<name>``, ``<desc>``
+    (speed, departure, arrival) and ``<rtept lat lon><time>…Z</time></rtept>``; with ``tracks``
+    also one ``<trk>`` per route (a ``<trkseg>`` of the same points). Other parameters as for
+    :func:`write_geojson`; written atomically.
     """
-    tracks = _tracks(routes, projection, release, max_vertices)
+    tracks_ = _tracks(routes, projection, release, max_vertices)
     root = ET.Element("gpx", {
         "version": "1.1", "creator": "oceanreach", "xmlns": GPX_NAMESPACE,
         "xmlns:xsi": "http://www.w3.org/2001/XMLSchema-instance",
         "xsi:schemaLocation": f"{GPX_NAMESPACE} {GPX_NAMESPACE}/gpx.xsd",
     })
     # GPX 1.1 orders the children: metadata, wpt*, rte*, trk*
-    for tr in tracks:
+    meta = ET.SubElement(root, "metadata")
+    ET.SubElement(meta, "name").text = "oceanreach routes"
+    ET.SubElement(meta, "desc").text = ("time-optimal routes planned by level-set reachability; "
+                                        "times are the planned passage times (UTC)")
+    lon = np.concatenate([tr.lon for tr in tracks_])
+    lat = np.concatenate([tr.lat for tr in tracks_])
+    ET.SubElement(meta, "bounds", {"minlat": f"{lat.min():.{_DECIMALS}f}", "minlon": _gpx_lon(lon.min()),
+                                   "maxlat": f"{lat.max():.{_DECIMALS}f}", "maxlon": _gpx_lon(lon.max())})
+    for tr in tracks_:
         wpt = ET.SubElement(root, "wpt", {"lat": f"{tr.goal[1]:.{_DECIMALS}f}", "lon": _gpx_lon(tr.goal[0])})
         ET.SubElement(wpt, "time").text = tr.arrival
         ET.SubElement(wpt, "name").text = f"{tr.route.name} goal"
-    for tr in tracks:
+    for tr in tracks_:
+        rte = ET.SubElement(root, "rte")
+        ET.SubElement(rte, "name").text = str(tr.route.name)
+        ET.SubElement(rte, "desc").text = (f"speed {float(tr.route.speed):g} m/s, departs {tr.departure}, "
+                                           f"arrives {tr.arrival}")
+        _gpx_points(rte, "rtept", tr)
+    for tr in tracks_ if tracks else ():
         trk = ET.SubElement(root, "trk")
         ET.SubElement(trk, "name").text = str(tr.route.name)
-        seg = ET.SubElement(trk, "trkseg")
-        for lon, lat, time in zip(tr.lon, tr.lat, tr.times, strict=True):
-            pt = ET.SubElement(seg, "trkpt", {"lat": f"{lat:.{_DECIMALS}f}", "lon": _gpx_lon(lon)})
-            ET.SubElement(pt, "time").text = time
+        _gpx_points(ET.SubElement(trk, "trkseg"), "trkpt", tr)
+    ET.indent(root)
+    text = '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
+    with atomic_write(path, "wb") as fh:
+        fh.write(text.encode("utf-8"))
+
+
+def _gpx_points(parent, tag: str, tr: _Track) -> None:
+    for lon, lat, time in zip(tr.lon, tr.lat, tr.times, strict=True):
+        pt = ET.SubElement(parent, tag, {"lat": f"{lat:.{_DECIMALS}f}", "lon": _gpx_lon(lon)})
+        ET.SubElement(pt, "time").text = time
+
+
+def write_kml(path, routes: Route | Sequence[Route], projection: LocalProjection, release,
+              *, max_vertices: int = MAX_VERTICES) -> None:
+    """Write routes as KML 2.2 (Google Earth): a Document with a Folder ``routes`` of one
+    Placemark per route (a LineString, its ``TimeSpan`` from departure to arrival, the speed in
+    its description) and a Folder ``points`` of one per start and goal (a Point with its
+    ``TimeStamp``). Parameters as for
+    :func:`write_geojson`; written atomically."""
+    tracks_ = _tracks(routes, projection, release, max_vertices)
+    root = ET.Element("kml", {"xmlns": KML_NAMESPACE})
+    doc = ET.SubElement(root, "Document")
+    ET.SubElement(doc, "name").text = "oceanreach routes"
+    lines = ET.SubElement(doc, "Folder")  # (a folder is a layer: one geometry type in each)
+    ET.SubElement(lines, "name").text = "routes"
+    for tr in tracks_:
+        mark = ET.SubElement(lines, "Placemark")
+        ET.SubElement(mark, "name").text = str(tr.route.name)
+        ET.SubElement(mark, "description").text = (f"speed {float(tr.route.speed):g} m/s, "
+                                                   f"{tr.route.duration / 86400.0:.4f} days")
+        span = ET.SubElement(mark, "TimeSpan")
+        ET.SubElement(span, "begin").text = tr.departure
+        ET.SubElement(span, "end").text = tr.arrival
+        line = ET.SubElement(mark, "LineString")
+        ET.SubElement(line, "tessellate").text = "1"
+        ET.SubElement(line, "coordinates").text = " ".join(
+            f"{a:.{_DECIMALS}f},{b:.{_DECIMALS}f}" for a, b in zip(tr.lon, tr.lat, strict=True))
+    points = ET.SubElement(doc, "Folder")
+    ET.SubElement(points, "name").text = "points"
+    for tr in tracks_:
+        for role, lonlat, time in (("start", tr.start, tr.departure), ("goal", tr.goal, tr.arrival)):
+            mark = ET.SubElement(points, "Placemark")
+            ET.SubElement(mark, "name").text = f"{tr.route.name} {role}"
+            ET.SubElement(ET.SubElement(mark, "TimeStamp"), "when").text = time
+            ET.SubElement(ET.SubElement(mark, "Point"), "coordinates").text = \
+                f"{lonlat[0]:.{_DECIMALS}f},{lonlat[1]:.{_DECIMALS}f}"
     ET.indent(root)
     text = '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
     with atomic_write(path, "wb") as fh:

@@ -12,8 +12,8 @@ import numpy as np
 from oceanreach.files import atomic_write
 from oceanreach.planning.route import Route
 
-__all__ = ["atomic_write", "reach_dataset", "read_fronts", "write_netcdf", "write_routes_csv",
-           "write_summary"]
+__all__ = ["atomic_write", "formations_dataset", "reach_dataset", "read_fronts", "write_netcdf",
+           "write_routes_csv", "write_summary"]
 
 
 def _jsonable(value):
@@ -67,7 +67,8 @@ def write_routes_csv(path, routes: Sequence[Route], *, projection=None) -> None:
         fh.write(buf.getvalue())
 
 
-def reach_dataset(solves: Sequence[dict], *, n_fronts: int = 6, units: dict | None = None):
+def reach_dataset(solves: Sequence[dict], *, n_fronts: int = 6, units: dict | None = None,
+                  projection=None, start_date=None):
     """The arrival-time fields of forward solves, and fronts, as a CF-1.8 ``xarray.Dataset``.
 
     Parameters
@@ -80,19 +81,26 @@ def reach_dataset(solves: Sequence[dict], *, n_fronts: int = 6, units: dict | No
         as CF-1.8 line geometries (``geometry_type = "line"``: node counts, part node counts
         and node coordinates, Section 7.5 of the CF conventions).
     units : dict
-        ``{"length": ..., "time": ...}`` for the attrs.
+        ``{"length": ..., "time": ..., "speed": ...}`` as the summary names them.
+    projection, start_date : optional
+        Geographic runs: the :class:`~oceanreach.geo.LocalProjection` of x, y (written as the
+        grid mapping ``crs`` with 2-D ``lon``/``lat``), and the UTC date of t = 0 (times are
+        written as seconds since it).
 
     Returns
     -------
     xarray.Dataset
-        ``arrival_time(solve, y, x)`` (NaN where never reached), per-solve ``t0``, ``speed``,
-        ``start_x``, ``start_y``, ``vehicles``, and the fronts ``front_time(front)``,
-        ``front_solve(front)`` with their geometry container ``front_geometry``.
+        ``arrival_time(solve, y, x)`` (NaN where never reached), per-solve ``solve_name``,
+        ``t0``, ``speed``, ``start_x``, ``start_y``, ``vehicles``, and the fronts
+        ``front_time(front)``, ``front_solve(front)`` with their geometry container
+        ``front_geometry``.
     """
     import xarray as xr
 
-    units = units or {}
-    lu, tu = units.get("length", "1"), units.get("time", "1")
+    from oceanreach.io.cf import georeference, udunits
+
+    u = udunits(units or {}, start_date)
+    lu, tu = u.get("length", "1"), u.get("time", "1")
     grid = solves[0]["result"].grid
     arrival = np.stack([np.asarray(s["result"].arrival, dtype=float) for s in solves])
     times, owners, node_count, part_count, xs, ys = [], [], [], [], [], []
@@ -118,8 +126,9 @@ def reach_dataset(solves: Sequence[dict], *, n_fronts: int = 6, units: dict | No
                    {"long_name": "release time", "units": tu}),
             "t_end": ("solve", [float(s["result"].t_end) for s in solves],
                       {"long_name": "time the forward solve stopped", "units": tu}),
+            "solve_name": ("solve", [s["label"] for s in solves], {"long_name": "forward solve"}),
             "speed": ("solve", [float(s["result"].speed) for s in solves],
-                      {"long_name": "vehicle speed through the water", "units": units.get("speed", "1")}),
+                      {"long_name": "vehicle speed through the water", "units": u.get("speed", "1")}),
             "start_x": ("solve", [float(s["result"].start[0]) for s in solves],
                         {"long_name": "start x", "units": lu}),
             "start_y": ("solve", [float(s["result"].start[1]) for s in solves],
@@ -147,18 +156,52 @@ def reach_dataset(solves: Sequence[dict], *, n_fronts: int = 6, units: dict | No
             "front_y": ("front_node", _cat(ys), {"units": lu, "axis": "Y", "long_name": "front node y"}),
         },
         coords={
-            "x": ("x", grid.xc, {"units": lu, "axis": "X", "long_name": "cell centre x"}),
-            "y": ("y", grid.yc, {"units": lu, "axis": "Y", "long_name": "cell centre y"}),
-            "solve": ("solve", [s["label"] for s in solves], {"long_name": "forward solve"}),
+            # (an axis X/Y without a projection's standard name reads as lon/lat to the checkers;
+            # georeference adds both to a projected grid)
+            "x": ("x", grid.xc, {"units": lu, "long_name": "cell centre x"}),
+            "y": ("y", grid.yc, {"units": lu, "long_name": "cell centre y"}),
         },
-        attrs={"Conventions": "CF-1.8", "title": "oceanreach arrival-time fields and reachability fronts",
-               "source": "oceanreach level-set reachability (Lolla, Haley & Lermusiaux 2015)"},
+        attrs=_attrs("oceanreach arrival-time fields and reachability fronts"),
     )
+    gridded = ["arrival_time"]
     if grid.land is not None:
         ds["land"] = (("y", "x"), grid.land.astype(np.int8),
                       {"long_name": "land mask", "flag_values": np.array([0, 1], np.int8),
                        "flag_meanings": "water land"})
+        gridded.append("land")
+    if projection is not None:
+        ds = georeference(ds, projection, grid_vars=gridded)
     return ds
+
+
+def formations_dataset(groups: Sequence[dict], *, units: dict | None = None, start_date=None):
+    """The coordination score γ(t) and the polygon's sides of each formation as a CF-1.8
+    ``xarray.Dataset``: for formation k (from 1), ``fk_gamma(fk_time)``,
+    ``fk_sides(fk_time, fk_side)``; ``groups``: ``{"spec": FormationSpec, "result":
+    FormationResult}``."""
+    import xarray as xr
+
+    from oceanreach.io.cf import udunits
+
+    u = udunits(units or {}, start_date)
+    ds = xr.Dataset(attrs=_attrs("oceanreach formation scores over time"))
+    for k, g in enumerate(groups):
+        r, p, name = g["result"], f"f{k + 1}_", g["spec"].name
+        ds = ds.assign_coords({p + "time": (p + "time", np.asarray(r.t, float),
+                                            {"units": u.get("time", "1"), "long_name": "time"})})
+        ds[p + "gamma"] = (p + "time", np.asarray(r.gamma, float),
+                           {"long_name": f"coordination score of {name}", "units": "1", "formation": name})
+        ds[p + "sides"] = ((p + "time", p + "side"), np.asarray(r.sides, float),
+                           {"long_name": f"sides of the polygon of {name}", "units": u.get("length", "1")})
+    return ds
+
+
+def _attrs(title: str) -> dict:
+    from oceanreach import __version__
+
+    return {"Conventions": "CF-1.8", "title": title,
+            "source": "oceanreach level-set reachability (Lolla, Haley & Lermusiaux 2015)",
+            "history": f"written by oceanreach {__version__}"}
 
 
 def _cat(arrays) -> np.ndarray:
@@ -182,8 +225,10 @@ def read_fronts(ds) -> list[dict]:
 
 
 def write_netcdf(ds, path) -> None:
-    """``ds`` to ``path`` (NetCDF-4), atomically."""
+    """``ds`` to ``path`` (NetCDF-4, the CF encodings of :func:`oceanreach.io.cf.encoding`),
+    atomically."""
     from oceanreach.files import atomic_path
+    from oceanreach.io.cf import encoding
 
     with atomic_path(path) as tmp:
-        ds.to_netcdf(tmp, format="NETCDF4")
+        ds.to_netcdf(tmp, format="NETCDF4", encoding=encoding(ds))

@@ -151,9 +151,9 @@ def redraw(folder) -> list[Path]:
     routes = _routes(summary, rows)
     solves = []
     if (folder / "reach.nc").exists():
-        with xr.open_dataset(folder / "reach.nc") as ds:
+        with xr.open_dataset(folder / "reach.nc", decode_times=False) as ds:
             ds = ds.load()
-        for k, label in enumerate(ds["solve"].values):
+        for k, label in enumerate(ds["solve_name"].values):
             names = str(ds["vehicles"].values[k]).split(",")
             mine = [routes[n] for n in names if n in routes]
             res = ReachResult(
@@ -167,7 +167,7 @@ def redraw(folder) -> list[Path]:
     blind = [r for n, r in routes.items() if n.endswith("-blind")]
     formations = []
     if summary.get("formations"):
-        with xr.open_dataset(folder / "formations.nc") as fds:
+        with xr.open_dataset(folder / "formations.nc", decode_times=False) as fds:
             fds = fds.load()
         for k, (f, fs) in enumerate(zip(spec.formations, summary["formations"], strict=True)):
             p = f"f{k + 1}_"

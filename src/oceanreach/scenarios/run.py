@@ -36,7 +36,13 @@ from pathlib import Path
 import numpy as np
 
 from oceanreach.errors import InvalidInput, UnreachableGoal
-from oceanreach.io.outputs import reach_dataset, write_netcdf, write_routes_csv, write_summary
+from oceanreach.io.outputs import (
+    formations_dataset,
+    reach_dataset,
+    write_netcdf,
+    write_routes_csv,
+    write_summary,
+)
 from oceanreach.levelset.settings import Settings
 from oceanreach.planning.fly import flight_check
 from oceanreach.planning.plan import plan_many
@@ -320,10 +326,14 @@ def _write(problem: Problem, plans: dict, stage: Path, doc, report) -> dict:
               "land_cells": int(problem.grid.land.sum()) if problem.grid.land is not None else 0},
     )
     if spec.outputs.netcdf and plans["solves"]:
-        write_netcdf(reach_dataset(plans["solves"], n_fronts=spec.outputs.fronts, units=u),
+        write_netcdf(reach_dataset(plans["solves"], n_fronts=spec.outputs.fronts, units=u,
+                                   projection=geo.projection if geo else None,
+                                   start_date=geo.start_date if geo else None),
                      stage / "reach.nc")
     if plans["formations"]:
-        write_netcdf(_formations_dataset(plans["formations"], u), stage / "formations.nc")
+        write_netcdf(formations_dataset(plans["formations"], units=u,
+                                        start_date=geo.start_date if geo else None),
+                     stage / "formations.nc")
     as_run = {"oceanreach": oceanreach.__version__,
               **{k: v for k, v in (doc if doc is not None else spec.model_dump(mode="json")).items()
                  if k != "oceanreach"}}
@@ -342,7 +352,7 @@ def _write(problem: Problem, plans: dict, stage: Path, doc, report) -> dict:
 def _geo_outputs(stage: Path, problem: Problem, routes: list, blind: list) -> dict:
     """GeoJSON and GPX of the routes, and each route in lon/lat, dates and days; checked
     against the coastline polygons (metres of the route on land)."""
-    from oceanreach.geo import format_position, write_geojson, write_gpx
+    from oceanreach.geo import format_position, write_geojson, write_gpx, write_kml
 
     geo = problem.geo
     everything = routes + blind
@@ -350,7 +360,9 @@ def _geo_outputs(stage: Path, problem: Problem, routes: list, blind: list) -> di
         t_ref = min(float(r.t0) for r in everything)
         release = geo.date(t_ref)
         write_geojson(stage / "routes.geojson", everything, geo.projection, release)
+        write_geojson(stage / "points.geojson", everything, geo.projection, release, layer="points")
         write_gpx(stage / "routes.gpx", everything, geo.projection, release)
+        write_kml(stage / "routes.kml", everything, geo.projection, release)
     out = {"projection": geo.projection.crs.srs, "start_date": str(geo.start_date) + "Z",
            "region": {"lon": list(geo.region.lon), "lat": list(geo.region.lat),
                       "resolution_m": geo.region.resolution}, "routes": []}
@@ -411,18 +423,3 @@ def _obstacle_summary(o, s: S.ObstacleSpec, spec: S.Spec) -> dict:
     return {"name": o.name, "shape": s.shape.model_dump(), "motion": s.motion.kind,
             "position_at_release": [float(v) for v in o.position(t)],
             "velocity": [float(v) for v in o.velocity(t)]}
-
-
-def _formations_dataset(groups: list, u: dict):
-    import xarray as xr
-
-    ds = xr.Dataset(attrs={"Conventions": "CF-1.8", "title": "oceanreach formation scores over time"})
-    for k, g in enumerate(groups):
-        r, p = g["result"], f"f{k + 1}_"
-        ds[p + "gamma"] = (p + "time", r.gamma, {"long_name": f"coordination score of {g['spec'].name}",
-                                                  "units": "1"})
-        ds[p + "sides"] = ((p + "time", p + "side"), r.sides,
-                           {"long_name": f"sides of the polygon of {g['spec'].name}", "units": u["length"]})
-        ds = ds.assign_coords({p + "time": (p + "time", r.t, {"units": u["time"], "long_name": "time"})})
-        ds[p + "gamma"].attrs["formation"] = g["spec"].name
-    return ds

@@ -1,4 +1,4 @@
-"""GeoJSON and GPX written, then read back with json/shapely and xml.etree (and gpxpy if present)."""
+"""GeoJSON, GPX and KML written, then read back with json/shapely, xml.etree, gpxpy and GDAL (pyogrio)."""
 
 import datetime as dt
 import json
@@ -6,10 +6,18 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
+import shapely
 import shapely.geometry
 
 from oceanreach.errors import InvalidInput
-from oceanreach.geo.export import GPX_NAMESPACE, MAX_VERTICES, write_geojson, write_gpx
+from oceanreach.geo.export import (
+    GPX_NAMESPACE,
+    KML_NAMESPACE,
+    MAX_VERTICES,
+    write_geojson,
+    write_gpx,
+    write_kml,
+)
 from oceanreach.geo.projection import GeoRegion
 from oceanreach.planning.route import Route
 
@@ -38,8 +46,10 @@ def test_geojson_round_trip(tmp_path):
     write_geojson(path, routes, PROJ, RELEASE)
     doc = json.loads(path.read_text(encoding="utf-8"))
     assert doc["type"] == "FeatureCollection"
-    lines = [f for f in doc["features"] if f["geometry"]["type"] == "LineString"]
-    points = [f for f in doc["features"] if f["geometry"]["type"] == "Point"]
+    lines = doc["features"]
+    assert {f["geometry"]["type"] for f in lines} == {"LineString"}
+    points = write_geojson(tmp_path / "points.geojson", routes, PROJ, RELEASE, layer="points")["features"]
+    assert {f["geometry"]["type"] for f in points} == {"Point"}
     assert [f["properties"]["name"] for f in lines] == ["a", "b"] and len(points) == 4
     for feature, route in zip(lines, routes, strict=True):
         geom = shapely.geometry.shape(feature["geometry"])
@@ -90,12 +100,17 @@ def test_gpx(tmp_path):
     root = ET.parse(path).getroot()
     assert root.tag == f"{{{GPX_NAMESPACE}}}gpx"
     assert root.get("version") == "1.1" and root.get("creator") == "oceanreach"
-    # GPX 1.1 schema order: wpt before trk
+    # GPX 1.1 schema order: metadata, wpt, rte (planned routes), trk (on request)
     kinds = [child.tag.split("}")[1] for child in root]
-    assert kinds == ["wpt", "wpt", "trk", "trk"]
-    for trk, route in zip(root.findall("gpx:trk", NS), routes, strict=True):
-        assert trk.find("gpx:name", NS).text == route.name
-        pts = trk.findall("gpx:trkseg/gpx:trkpt", NS)
+    assert kinds == ["metadata", "wpt", "wpt", "rte", "rte"]
+    bounds = root.find("gpx:metadata/gpx:bounds", NS)
+    lon_all, lat_all = PROJ.inverse(np.concatenate([r.x for r in routes]),
+                                    np.concatenate([r.y for r in routes]))
+    assert float(bounds.get("minlon")) == pytest.approx(lon_all.min(), abs=1e-6)
+    assert float(bounds.get("maxlat")) == pytest.approx(lat_all.max(), abs=1e-6)
+    for rte, route in zip(root.findall("gpx:rte", NS), routes, strict=True):
+        assert rte.find("gpx:name", NS).text == route.name
+        pts = rte.findall("gpx:rtept", NS)
         lon, lat = PROJ.inverse(route.x, route.y)
         np.testing.assert_allclose([float(p.get("lon")) for p in pts], lon, atol=5.1e-7)
         np.testing.assert_allclose([float(p.get("lat")) for p in pts], lat, atol=5.1e-7)
@@ -104,15 +119,57 @@ def test_gpx(tmp_path):
     wpt = root.findall("gpx:wpt", NS)[1]
     assert wpt.find("gpx:name", NS).text == "b goal"
     assert _iso_to_datetime64(wpt.find("gpx:time", NS).text) == RELEASE + np.timedelta64(86_400, "s")
+    write_gpx(path, routes, PROJ, RELEASE, tracks=True)
+    assert [child.tag.split("}")[1] for child in ET.parse(path).getroot()][-2:] == ["trk", "trk"]
 
 
 def test_gpx_with_gpxpy(tmp_path):
-    gpxpy = pytest.importorskip("gpxpy")
+    import gpxpy
+
     path = tmp_path / "routes.gpx"
-    write_gpx(path, [_route("a")], PROJ, RELEASE)
+    write_gpx(path, [_route("a")], PROJ, RELEASE, tracks=True)
     gpx = gpxpy.parse(path.read_text(encoding="utf-8"))
+    assert gpx.name == "oceanreach routes" and gpx.bounds is not None
+    assert len(gpx.routes) == 1 and len(gpx.routes[0].points) == 60 and gpx.routes[0].name == "a"
+    assert gpx.routes[0].points[-1].time.isoformat() == "2009-02-06T00:00:00+00:00"
     assert len(gpx.tracks) == 1 and len(gpx.tracks[0].segments[0].points) == 60
     assert gpx.waypoints[0].name == "a goal"
+
+
+@pytest.mark.parametrize(("write", "kwargs", "layers"), [
+    (write_geojson, {}, {"routes": ("LineString", 2)}),
+    (write_geojson, {"layer": "points"}, {"routes": ("Point", 4)}),
+    (write_gpx, {"tracks": True}, {"waypoints": ("Point", 2), "routes": ("LineString", 2),
+                                   "tracks": ("MultiLineString", 2), "route_points": ("Point", 120)}),
+    (write_kml, {}, {"routes": ("LineString", 2), "points": ("Point", 4)}),
+])
+def test_gdal_reads_every_layer_with_one_geometry_type(tmp_path, write, kwargs, layers):
+    import pyogrio
+    import pyogrio.raw
+
+    path = tmp_path / f"routes.{write.__name__.split('_')[1]}"
+    write(path, [_route("a"), _route("b", phase=0.5)], PROJ, RELEASE, **kwargs)
+    for name, (kind, count) in layers.items():
+        _, _, geometry, _ = pyogrio.raw.read(path, layer=name)
+        assert {g.geom_type for g in shapely.from_wkb(geometry)} == {kind} and len(geometry) == count
+        # (GDAL's KML driver declares no layer type; the others declare the one they hold)
+        assert pyogrio.read_info(path, layer=name)["geometry_type"] == ("Unknown" if path.suffix == ".kml"
+                                                                         else kind)
+
+
+def test_kml(tmp_path):
+    path = tmp_path / "routes.kml"
+    routes = [_route("a"), _route("b", t0=3600.0, duration=40_000.0)]
+    write_kml(path, routes, PROJ, RELEASE)
+    ns = {"k": KML_NAMESPACE}
+    marks = ET.parse(path).getroot().findall("k:Document/k:Folder/k:Placemark", ns)
+    assert [m.find("k:name", ns).text for m in marks] == ["a", "b", "a start", "a goal", "b start", "b goal"]
+    coords = np.array([c.split(",") for c in marks[1].find("k:LineString/k:coordinates", ns).text.split()],
+                      dtype=float)
+    lon, lat = PROJ.inverse(routes[1].x, routes[1].y)
+    np.testing.assert_allclose(coords, np.column_stack([lon, lat]), atol=5.1e-7)
+    assert marks[1].find("k:TimeSpan/k:begin", ns).text == "2009-02-05T01:00:00.000Z"
+    assert marks[5].find("k:TimeStamp/k:when", ns).text == "2009-02-05T12:06:40.000Z"
 
 
 @pytest.mark.parametrize(("kwargs", "match"), [
@@ -123,7 +180,7 @@ def test_gpx_with_gpxpy(tmp_path):
     (dict(projection=None), "projection = None"),
     (dict(max_vertices=1), "max_vertices = 1"),
 ])
-@pytest.mark.parametrize("write", [write_geojson, write_gpx])
+@pytest.mark.parametrize("write", [write_geojson, write_gpx, write_kml])
 def test_errors_leave_no_file(tmp_path, write, kwargs, match):
     args = dict(routes=[_route()], projection=PROJ, release=RELEASE) | kwargs
     max_vertices = args.pop("max_vertices", MAX_VERTICES)
