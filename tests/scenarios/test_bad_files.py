@@ -43,7 +43,8 @@ CASES = [
      "vehicles[0].speed = '25 cm/s': this scenario is nondimensional"),
     ("unknown unit", GOOD.replace("units: nondimensional", "units: SI").replace("speed: 0.2",
      "speed: 3 furlongs"),
-     "vehicles[0].speed = '3 furlongs': unknown speed unit 'furlongs'; valid: m/s, cm/s"),
+     "vehicles[0].speed = '3 furlongs': 'furlongs' is not a speed unit ([length]); give a speed such as "
+     "'25 cm/s', '0.5 kt', '0.3 m s-1'"),
     ("unknown unit system", GOOD.replace("units: nondimensional", "units: imperial"),
      "units = 'imperial': need nondimensional or SI"),
     ("start outside the domain", GOOD.replace("start: [0.3, 0.3]", "start: [2.5, 0.3]"),

@@ -7,9 +7,13 @@ Exit codes: 0 done, 2 bad input (a bad scenario file, option or value; an unreac
 from __future__ import annotations
 
 import argparse
+import contextlib
+import logging
 import sys
 import tempfile
 from pathlib import Path
+
+from oceanreach import __version__
 
 EPILOG = """examples:
   oceanreach list
@@ -22,6 +26,7 @@ EPILOG = """examples:
       --goal 1.7,0.7 --speed 0.2 --out runs/one
   oceanreach plot runs/demo                          # redraw the figures of a run
   oceanreach check my.yaml                           # validate a scenario, build grid and flow, plan nothing
+  oceanreach warmup                                  # compile the numerical kernels now (once per install)
 
 exit codes: 0 done, 2 bad input, 1 failure
 """
@@ -32,17 +37,26 @@ def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="oceanreach", description="Time-optimal, obstacle-safe, coordinated routes for ocean "
         "vehicles in currents, by level-set reachability.", epilog=EPILOG, formatter_class=fmt)
-    parser.add_argument("--version", action="store_true", help="print the version and exit")
+    parser.add_argument("-V", "--version", action="version", version=f"oceanreach {__version__}")
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("--log-level", default=None, type=str.upper,
+                        choices=["DEBUG", "INFO", "WARNING", "ERROR"],
+                        help="what to report on stderr (default INFO; WARNING with --quiet)")
+    common.add_argument("--threads", type=int, default=None, metavar="N",
+                        help="threads for the numerical kernels (default: NUMBA_NUM_THREADS, or all cores)")
     sub = parser.add_subparsers(dest="command")
     sub.add_parser("list", help="list the registered scenarios")
+    sub.add_parser("warmup", parents=[common],
+                   help="compile the numerical kernels (cached: the first run then does not pay for it)")
     show = sub.add_parser("show", help="print a registered scenario as a scenario file (YAML)")
     show.add_argument("name")
-    chk = sub.add_parser("check", help="validate a scenario (name or file) without running it")
+    chk = sub.add_parser("check", parents=[common],
+                         help="validate a scenario (name or file) without running it")
     chk.add_argument("scenario")
     chk.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
 
-    run = sub.add_parser("run", help="run a registered scenario or a scenario file", epilog=EPILOG,
-                         formatter_class=fmt)
+    run = sub.add_parser("run", parents=[common], help="run a registered scenario or a scenario file",
+                         epilog=EPILOG, formatter_class=fmt)
     run.add_argument("scenario", help="a registered name (see `oceanreach list`) or a .yaml file")
     run.add_argument("--out", default=None, help="output folder (default runs/NAME)")
     run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
@@ -50,8 +64,8 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--force", action="store_true", help="replace an earlier result in --out")
     run.add_argument("--quiet", action="store_true", help="print nothing on success")
 
-    plan = sub.add_parser("plan", help="one route from the shell (flow, start, goal, speed)",
-                          epilog=EPILOG, formatter_class=fmt)
+    plan = sub.add_parser("plan", parents=[common], epilog=EPILOG, formatter_class=fmt,
+                          help="one route from the shell (flow, start, goal, speed)")
     plan.add_argument("--flow", required=True,
                       help="kinematic-double-gyre, uniform, ocean-model:CONFIG, or a NetCDF file path")
     plan.add_argument("--flow-set", action="append", default=[], metavar="KEY=VALUE",
@@ -67,7 +81,8 @@ def _parser() -> argparse.ArgumentParser:
     plan.add_argument("--force", action="store_true")
     plan.add_argument("--quiet", action="store_true")
 
-    plot = sub.add_parser("plot", help="redraw the figures of a finished run from its files")
+    plot = sub.add_parser("plot", parents=[common],
+                          help="redraw the figures of a finished run from its files")
     plot.add_argument("folder")
     return parser
 
@@ -81,7 +96,8 @@ def main(argv: list[str] | None = None) -> int:
     from oceanreach.errors import BacktrackFailure, ObstacleViolation, PlanningError
 
     try:
-        return _dispatch(parser, args)
+        with _logging(args), _threads(getattr(args, "threads", None)):
+            return _dispatch(parser, args)
     except (ObstacleViolation, BacktrackFailure) as exc:  # a failure of the solve, not of the input
         print(f"oceanreach: failed: {exc}", file=sys.stderr)
         return 1
@@ -96,16 +112,91 @@ def main(argv: list[str] | None = None) -> int:
         return 1
 
 
-def _dispatch(parser, args) -> int:
-    import oceanreach
+@contextlib.contextmanager
+def _logging(args):
+    """Stages and messages on stderr through the ``oceanreach`` logger, for this command only."""
+    level = args.log_level if getattr(args, "log_level", None) else (
+        "WARNING" if getattr(args, "quiet", False) else "INFO")
+    log = logging.getLogger("oceanreach")
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(logging.Formatter("oceanreach: %(message)s"))
+    before = log.level, log.propagate
+    log.addHandler(handler)
+    log.setLevel(level)
+    log.propagate = False
+    try:
+        yield
+    finally:
+        log.removeHandler(handler)
+        log.setLevel(before[0])
+        log.propagate = before[1]
+
+
+@contextlib.contextmanager
+def _threads(n):
+    """The kernels' thread count for this command (``--threads``), given back afterwards."""
+    if n is None:
+        yield
+        return
+    import numba
+
+    most = numba.config.NUMBA_NUM_THREADS
+    if not 1 <= n <= most:
+        from oceanreach.errors import InvalidInput
+
+        raise InvalidInput(f"--threads {n}: choose 1 to {most} (the threads Numba started with; "
+                           "NUMBA_NUM_THREADS sets that)")
+    before = numba.get_num_threads()
+    numba.set_num_threads(n)
+    try:
+        yield
+    finally:
+        numba.set_num_threads(before)
+
+
+def _compiled() -> bool:
+    """Whether Numba's cache holds the compiled level-set kernels (else the first solve compiles)."""
+    import importlib.util
+    import os
+
+    package = Path(importlib.util.find_spec("oceanreach").submodule_search_locations[0])
+    places = [package / "levelset" / "__pycache__"]
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        places.append(Path(os.environ["NUMBA_CACHE_DIR"]))
+    return any(next(p.rglob("kernels.*.nbi"), None) is not None for p in places if p.is_dir())
+
+
+def _say_if_compiling() -> None:
+    if not _compiled():
+        logging.getLogger("oceanreach").info(
+            "compiling the numerical kernels for this machine (about a minute, once: they are "
+            "cached; `oceanreach warmup` does it ahead)")
+
+
+def _warmup() -> int:
+    import time
+
     from oceanreach import scenarios
 
-    if args.version:
-        print(f"oceanreach {oceanreach.__version__}")
-        return 0
+    _say_if_compiling()
+    t = time.perf_counter()
+    small = ["domain.cells=[41, 21]", "outputs.figure=false", "outputs.animation=false",
+             "outputs.netcdf=false"]
+    spec, doc, _ = scenarios.load("double-gyre-kinematic", small)
+    with tempfile.TemporaryDirectory() as tmp:
+        scenarios.run(spec, Path(tmp) / "warmup", doc=doc)
+    print(f"kernels ready ({time.perf_counter() - t:.1f} s)")
+    return 0
+
+
+def _dispatch(parser, args) -> int:
+    from oceanreach import scenarios
+
     if args.command is None:
         parser.print_help()
         return 2
+    if args.command == "warmup":
+        return _warmup()
     if args.command == "list":
         from oceanreach.scenarios.catalogue import description
 
@@ -140,7 +231,9 @@ def _run(spec, doc, base, out: Path, force: bool, quiet: bool, *, echo: bool = T
     from oceanreach import scenarios
     from oceanreach.cli.progress import Progress
 
-    summary = scenarios.run(spec, out, doc=doc, base=base, force=force, report=Progress(enabled=not quiet))
+    _say_if_compiling()
+    summary = scenarios.run(spec, out, doc=doc, base=base, force=force,
+                            report=Progress(bars=None if not quiet else False))
     if not quiet and echo:
         _print_summary(summary)
         print(f"wrote {out}/")
@@ -148,17 +241,28 @@ def _run(spec, doc, base, out: Path, force: bool, quiet: bool, *, echo: bool = T
 
 
 def _print_summary(summary: dict) -> None:
+    geo = {r["name"]: r for r in summary.get("geographic", {}).get("routes", [])}
+    # geographic runs: dates, days and km (the summary's times are seconds, lengths metres)
+    days, km = (86400.0, 1e3) if geo else (1.0, 1.0)
     for v in summary["vehicles"]:
-        print(f"  {v['name']}: arrives at t = {v['arrival_time']:.6g} (duration {v['duration']:.6g}), "
-              f"length {v['length']:.6g}"
-              + (f", miss distance {v['miss_distance']:.2e}" if v.get("miss_distance") is not None else ""))
+        miss = v.get("miss_distance")
+        miss = "" if miss is None else (f", miss distance {miss / km:.2e}" + (" km" if geo else ""))
+        if v["name"] in geo:
+            g = geo[v["name"]]
+            print(f"  {v['name']}: {g['start']} → {g['goal']}, arrives {g['arrival']} "
+                  f"({g['duration_days']:.4f} days), {g['length_km']:.1f} km{miss}")
+        else:
+            print(f"  {v['name']}: arrives at t = {v['arrival_time']:.6g} (duration {v['duration']:.6g}), "
+                  f"length {v['length']:.6g}{miss}")
+    unit = " days" if geo else ""
     for c in summary.get("comparison", []):
-        print(f"  {c['vehicle']}: ignoring the obstacles {c['duration_blind']:.4g} (enters "
+        print(f"  {c['vehicle']}: ignoring the obstacles {c['duration_blind'] / days:.4g}{unit} (enters "
               f"{', '.join(c['blind_enters']) or 'none'}), avoiding them "
-              + ("unreached" if c["duration"] is None else f"{c['duration']:.4g}"))
+              + ("unreached" if c["duration"] is None else f"{c['duration'] / days:.4g}{unit}"))
     for f in summary.get("formations", []):
         print(f"  formation {f['name']}: γ mean {f['gamma_mean']:.3f}, max {f['gamma_max']:.3f}; sides "
-              f"{f['side_min']:.3g}–{f['side_max']:.3g}; {len(f['infeasible'])} infeasible optimisations")
+              f"{f['side_min'] / km:.3g}–{f['side_max'] / km:.3g}{' km' if geo else ''}; "
+              f"{len(f['infeasible'])} infeasible optimisations")
     if summary.get("unreached"):
         print(f"  not reached: {', '.join(summary['unreached'])}")
 

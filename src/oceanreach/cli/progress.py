@@ -1,81 +1,85 @@
-"""Progress on the terminal: one line per stage, a live line for the front as it advances."""
+"""Progress on the terminal: stages as log records, a bar with percentage and ETA for the work.
+
+Stages (``say``) go to the ``oceanreach`` logger at INFO (``--log-level`` sets what is shown).
+The work in between gets a tqdm bar on stderr when stderr is a terminal, none otherwise (a log
+file then holds the stages only):
+
+* a forward solve: model time from release to an estimate of the last arrival (the longest
+  start–goal distance at the vehicle's speed, or ``t_max`` if sooner), the estimate pushed on as
+  the front passes it, so that the percentage and the ETA are estimates (marked ``≈``);
+* a count of steps of work (pattern optimisations): exact.
+"""
 
 from __future__ import annotations
 
+import logging
 import sys
-import time
 
 __all__ = ["Progress"]
 
+log = logging.getLogger("oceanreach")
+
 
 class Progress:
-    """The reporter of :func:`oceanreach.scenarios.run`, writing to ``stream`` (stderr).
+    """The reporter of :func:`oceanreach.scenarios.run`: ``say(message)``, ``front(label, t0,
+    t_estimate) -> progress(t, steps)``, ``count(label) -> progress(k, n)``, ``done()``.
 
-    On a terminal the front's line is rewritten in place (``\\r``) at most five times a second;
-    into a file or pipe, a line every ten seconds of work.
+    ``bars``: draw the bars (default: when ``stream``, stderr by default, is a terminal).
     """
 
-    def __init__(self, stream=None, *, enabled: bool = True) -> None:
+    def __init__(self, stream=None, *, bars: bool | None = None) -> None:
         self.stream = stream or sys.stderr
-        self.enabled = enabled
-        self.tty = bool(getattr(self.stream, "isatty", lambda: False)())
-        self._open = False
-        self._t0 = time.perf_counter()
+        tty = bool(getattr(self.stream, "isatty", lambda: False)())
+        self.bars = tty if bars is None else bars
+        self._bar = None
 
-    def _end_line(self) -> None:
-        if self._open:
-            self.stream.write("\n")
-            self._open = False
+    def _close(self) -> None:
+        if self._bar is not None:
+            self._bar.close()
+            self._bar = None
+
+    def _new_bar(self, **kwargs):
+        from tqdm import tqdm
+
+        self._close()
+        self._bar = tqdm(file=self.stream, leave=False, dynamic_ncols=True, mininterval=0.2, **kwargs)
+        return self._bar
 
     def say(self, message: str) -> None:
-        if not self.enabled:
-            return
-        self._end_line()
-        self.stream.write(f"oceanreach: {message} ...\n")
-        self.stream.flush()
+        self._close()
+        log.info("%s ...", message)
 
-    def front(self, label: str):
+    def front(self, label: str, t0: float | None = None, t_estimate: float | None = None):
         """A ``progress(t, steps)`` callback for the forward solve."""
-        if not self.enabled:
-            return None
         self.say(label)
-        state = {"last": 0.0}
-        every = 0.2 if self.tty else 10.0
+        if not self.bars or t0 is None or t_estimate is None or not t_estimate > t0:
+            return None
+        scale = 1000.0 / (t_estimate - t0)  # the bar counts thousandths of the estimate
+        bar = self._new_bar(total=1000, bar_format="  front ≈{percentage:3.0f}% |{bar}| "
+                                                   "{postfix} [{elapsed}<≈{remaining}]")
 
         def update(t: float, steps: int) -> None:
-            now = time.perf_counter()
-            if now - state["last"] < every:
-                return
-            state["last"] = now
-            line = f"  front at t = {t:.5g} after {steps} steps ({now - self._t0:.0f} s)"
-            if self.tty:
-                self.stream.write("\r" + line.ljust(60))
-                self._open = True
-            else:
-                self.stream.write(line + "\n")
-            self.stream.flush()
+            done = (t - t0) * scale
+            if done >= 0.99 * bar.total:  # past the estimate: push it on
+                bar.total = int(done / 0.9) + 1
+            bar.set_postfix_str(f"t = {t:.5g}, {steps} steps", refresh=False)
+            bar.update(max(0, int(done) - bar.n))
 
         return update
 
     def count(self, label: str):
         """A ``progress(k, n)`` callback for ``n`` steps of work (pattern optimisations)."""
-        if not self.enabled:
-            return None
         self.say(label)
+        if not self.bars:
+            return None
+        bar = self._new_bar(total=None, bar_format="  {n_fmt}/{total_fmt} |{bar}| {percentage:3.0f}% "
+                                                   "[{elapsed}<{remaining}]")
 
         def update(k: int, n: int) -> None:
-            line = f"  {k}/{n} [{'#' * round(20 * k / n):20s}] ({time.perf_counter() - self._t0:.0f} s)"
-            if self.tty:
-                self.stream.write("\r" + line.ljust(60))
-                self._open = k < n
-                if k == n:
-                    self.stream.write("\n")
-            elif k == n or k % max(1, n // 5) == 0:
-                self.stream.write(line + "\n")
-            self.stream.flush()
+            bar.total = n
+            bar.update(k - bar.n)
 
         return update
 
     def done(self) -> None:
-        if self.enabled:
-            self._end_line()
+        self._close()

@@ -10,7 +10,6 @@ cells of a planning grid without letting land bleed into the sea.
 from __future__ import annotations
 
 import os
-import re
 import warnings
 from datetime import UTC, datetime
 from functools import partial
@@ -43,9 +42,6 @@ _ROLES = {
     "lat": ({"lat", "latitude"}, {"latitude"}, {"degrees_north", "degree_north", "degrees_n", "degree_n"}),
     "lon": ({"lon", "longitude"}, {"longitude"}, {"degrees_east", "degree_east", "degrees_e", "degree_e"}),
 }
-_LENGTH = {"m": 1.0, "meter": 1.0, "metre": 1.0, "cm": 0.01, "centimeter": 0.01, "centimetre": 0.01}
-#: A length per second: "m/s", "meters per second", "cm s-1", "m.s**-1", ...
-_SPEED = re.compile(r"(?P<len>[a-z]+?)s?\s*(?:(?:/|per)\s*(?:s|sec|seconds?)|[\s.*]\s*s(?:-1|\^-1|\*\*-1))")
 _LON = {"standard_name": "longitude", "units": "degrees_east", "long_name": "longitude"}
 _LAT = {"standard_name": "latitude", "units": "degrees_north", "long_name": "latitude"}
 
@@ -320,15 +316,26 @@ def _normalise(ds, names, source):
 
 
 def _speed_factor(da, source):
-    """Factor from the units of ``da`` to m/s."""
+    """Factor from the units of ``da`` to m/s (any speed UDUNITS spells: "m s-1", "meter
+    second-1" as ROMS writes it, "m sec-1", "mm/s", "knots", ...)."""
+    import tokenize
+
+    import pint
+
+    from oceanreach.scenarios.units import registry
+
     units = str(da.attrs.get("units", ""))
-    match = _SPEED.fullmatch(" ".join(units.lower().split()))
-    if match is None or match["len"] not in _LENGTH:
-        raise InvalidInput(
-            f"variable {da.name!r} in {source} has units {units!r}; need a speed in m/s or cm/s "
-            f"(e.g. 'm s-1', 'm/s', 'cm/s'): set ds[{str(da.name)!r}].attrs['units']"
-        )
-    return _LENGTH[match["len"]]
+    ureg = registry()
+    if units.strip():
+        try:
+            return float(ureg.Quantity(1.0, ureg.Unit(units)).to("m/s").magnitude)
+        except (pint.errors.PintError, tokenize.TokenError, SyntaxError, AttributeError, ValueError,
+                TypeError, AssertionError):
+            pass
+    raise InvalidInput(
+        f"variable {da.name!r} in {source} has units {units!r}; need a speed (e.g. 'm s-1', 'm/s', "
+        f"'cm/s', 'knots'): set ds[{str(da.name)!r}].attrs['units']"
+    )
 
 
 def _wrap(lon):

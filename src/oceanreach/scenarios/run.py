@@ -57,13 +57,14 @@ class OutputExists(InvalidInput):
 
 
 class Quiet:
-    """The reporter that says nothing: ``say(message)``, ``front(label) -> progress(t, steps)``,
-    ``count(label, total) -> tick()``."""
+    """The reporter that says nothing: ``say(message)``, ``front(label, t0, t_estimate) ->
+    progress(t, steps)`` (``t_estimate``: when the last goal may be reached),
+    ``count(label) -> progress(k, n)``."""
 
     def say(self, message: str) -> None:
         pass
 
-    def front(self, label: str):
+    def front(self, label: str, t0=None, t_estimate=None):
         return None
 
     def count(self, label: str):
@@ -186,6 +187,15 @@ def _unreached(problem: Problem, vs: list, who: str, exc: UnreachableGoal) -> st
     return (", ".join(goal(k) for k in exc.goals) + f": not reached{when}; a later t_max, a "
             "faster vehicle or currents that last longer may reach it")
 
+def _arrival_estimate(vs: list, t_max) -> float:
+    """When the last of the vehicles ``vs`` (one solve) may arrive, for the progress bar: the
+    longest start–goal distance at the vehicle's speed (or ``t_max``, if sooner)."""
+    v0 = vs[0]
+    far = max(float(np.hypot(v.goal[0] - v0.start[0], v.goal[1] - v0.start[1])) for v in vs)
+    t = v0.release + far / v0.speed
+    return t if t_max is None else min(t, t_max)
+
+
 def _plan(problem: Problem, report) -> dict:
     spec, grid, flow, obs = problem.spec, problem.grid, problem.flow, problem.obstacles
     p = spec.planning
@@ -201,9 +211,10 @@ def _plan(problem: Problem, report) -> dict:
                       names=[v.name for v in vs], unreachable=p.unreachable)
         label = f"solve-{k + 1}"
         who = ", ".join(v.name for v in vs[:4]) + (f" and {len(vs) - 4} more" if len(vs) > 4 else "")
+        eta = (v0.release, _arrival_estimate(vs, p.t_max))
         try:
             routes = plan_many(flow, grid, obstacles=obs, progress=report.front(
-                f"front for {who}" + (" among obstacles" if obs else "")), **common)
+                f"front for {who}" + (" among obstacles" if obs else ""), *eta), **common)
         except UnreachableGoal as exc:
             raise UnreachableGoal(_unreached(problem, vs, who, exc), result=exc.result, goals=exc.goals,
                                   enclosed=exc.enclosed, passage=exc.passage) from None
@@ -214,7 +225,7 @@ def _plan(problem: Problem, report) -> dict:
             moving = any(not getattr(o, "steady", False) for o in obs)
             blind_common = {**common, "settings": settings.replace(keep_levels=True) if moving
                             else settings}
-            free = plan_many(flow, grid, progress=report.front("front ignoring the obstacles"),
+            free = plan_many(flow, grid, progress=report.front("front ignoring the obstacles", *eta),
                              **blind_common)
             unreached += [v.name for v, r in zip(vs, free, strict=True) if r is None]
             keep = [a is not None and b is not None for a, b in zip(routes, free, strict=True)]

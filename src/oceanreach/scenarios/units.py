@@ -2,7 +2,9 @@
 
 A scenario is either ``nondimensional`` (every quantity a plain number, in the units of its
 flow) or ``SI`` (metres, seconds, metres per second inside). In an SI scenario a quantity may
-carry its unit, ``"27 cm/s"``, ``"20 km"``, ``"38.5 days"``; it is converted once, here.
+carry its unit, ``"27 cm/s"``, ``"0.5 kt"``, ``"25 cm s-1"``, ``"20 NM"``, ``"1 week"``; it is
+converted once, here, by pint with the UDUNITS spellings of cf_xarray's registry (the one that
+reads the units of current files too), ``NM`` being the nautical mile.
 
 >>> quantity("27 cm/s", "speed", "SI", "vehicles[0].speed")
 0.27
@@ -16,20 +18,17 @@ from typing import Literal
 
 from oceanreach.errors import InvalidInput
 
-__all__ = ["UNITS", "Dimension", "System", "quantity"]
+__all__ = ["Dimension", "System", "quantity", "registry"]
 
 Dimension = Literal["length", "speed", "time"]
 System = Literal["nondimensional", "SI"]
 
-# factor to the SI unit of the dimension
-UNITS: dict[str, dict[str, float]] = {
-    "length": {"m": 1.0, "km": 1e3, "cm": 1e-2, "nmi": 1852.0},
-    "speed": {"m/s": 1.0, "cm/s": 1e-2, "mm/s": 1e-3, "km/h": 1.0 / 3.6, "kn": 1852.0 / 3600.0,
-              "knots": 1852.0 / 3600.0, "km/day": 1e3 / 86400.0},
-    "time": {"s": 1.0, "min": 60.0, "h": 3600.0, "hours": 3600.0, "hour": 3600.0, "d": 86400.0,
-             "day": 86400.0, "days": 86400.0},
-}
-EXAMPLES = {"length": "20 km", "speed": "25 cm/s", "time": "2 days"}
+#: the SI unit of each dimension
+SI = {"length": "m", "speed": "m/s", "time": "s"}
+EXAMPLES = {"length": "'20 km', '5 NM', '500 m'", "speed": "'25 cm/s', '0.5 kt', '0.3 m s-1'",
+            "time": "'2 days', '1 week', '12 h', '30 minutes'"}
+#: spellings of the field that pint does not know, as whole words
+_ALIASES = {"NM": "nmi"}
 
 _NUMBER_UNIT = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(\S.*?)?\s*$")
 
@@ -40,8 +39,8 @@ def quantity(value, dimension: Dimension, system: System, where: str | None = No
     Parameters
     ----------
     value : float or str
-        A number, or (SI scenarios) a string ``"<number> <unit>"``; units per dimension in
-        :data:`UNITS`.
+        A number, or (SI scenarios) a string ``"<number> <unit>"``, any unit of the dimension
+        that pint (UDUNITS spellings) reads.
     dimension : {"length", "speed", "time"}
     system : {"nondimensional", "SI"}
     where : str, optional
@@ -70,12 +69,7 @@ def quantity(value, dimension: Dimension, system: System, where: str | None = No
                 f"give a plain number, or set units: SI to use {unit!r}"
             )
         else:
-            table = UNITS[dimension]
-            if unit not in table:
-                raise InvalidInput(
-                    f"{pre}unknown {dimension} unit {unit!r}; valid: {', '.join(table)}"
-                )
-            out = number * table[unit]
+            out = _convert(number, unit, dimension, pre)
     else:
         raise InvalidInput(f"{pre}need a number{_hint(dimension, system)}")
     if not math.isfinite(out):
@@ -85,5 +79,32 @@ def quantity(value, dimension: Dimension, system: System, where: str | None = No
 
 def _hint(dimension: str, system: str) -> str:
     if system == "SI":
-        return f" (in SI units, or with a unit such as {EXAMPLES[dimension]!r})"
+        return f" (in SI units, or with a unit such as {EXAMPLES[dimension]})"
     return ""
+
+
+def registry():
+    """The unit registry: pint with the UDUNITS spellings (cf_xarray's), shared with xarray."""
+    from cf_xarray.units import units
+
+    return units
+
+
+def _convert(number: float, unit: str, dimension: str, pre: str) -> float:
+    import tokenize
+
+    import pint
+
+    ureg = registry()
+    spelled = re.sub(r"\b\w+\b", lambda m: _ALIASES.get(m.group(0), m.group(0)), unit)
+    try:
+        q = ureg.Quantity(number, ureg.Unit(spelled))
+    except (pint.errors.PintError, tokenize.TokenError, SyntaxError, AttributeError, ValueError,
+            TypeError, AssertionError):
+        raise InvalidInput(f"{pre}unknown unit {unit!r}; give a {dimension} such as "
+                           f"{EXAMPLES[dimension]}") from None
+    try:
+        return float(q.to(SI[dimension]).magnitude)
+    except pint.errors.DimensionalityError:
+        raise InvalidInput(f"{pre}{unit!r} is not a {dimension} unit ({q.dimensionality}); give a "
+                           f"{dimension} such as {EXAMPLES[dimension]}") from None

@@ -283,18 +283,19 @@ def test_missing_variables_lists_those_present(cmems_ds):
     assert named.attrs["source_layout"] == "named"
 
 
-@pytest.mark.parametrize("units", ["furlong/fortnight", "", "m", "knots"])
-def test_unknown_units(cmems_ds, units):
+@pytest.mark.parametrize("units", ["furlongs", "", "m", "m s-2", "degrees_north", "m/"])
+def test_units_not_a_speed(cmems_ds, units):
     cmems_ds.vo.attrs["units"] = units
-    with pytest.raises(InvalidInput, match=f"'vo'.*units '{units}'.*m/s or cm/s"):
+    with pytest.raises(InvalidInput, match=f"'vo'.*units '{units}'; need a speed"):
         open_currents(cmems_ds)
 
 
-@pytest.mark.parametrize(
-    "units", ["m/s", "meters per second", "m.s-1", "m s**-1", "cm s-1", "centimeters/second"]
-)
-def test_unit_spellings(cmems_ds, units):
-    scale = 100.0 if units.startswith("c") else 1.0
+@pytest.mark.parametrize(("units", "scale"), [
+    ("m/s", 1.0), ("meters per second", 1.0), ("m.s-1", 1.0), ("m s**-1", 1.0), ("cm s-1", 100.0),
+    ("centimeters/second", 100.0), ("meter second-1", 1.0), ("m sec-1", 1.0), ("mm/s", 1000.0),
+    ("knots", 3600.0 / 1852.0),
+])
+def test_unit_spellings(cmems_ds, units, scale):
     ds = cmems_ds.assign(uo=cmems_ds.uo.astype(float) * scale, vo=cmems_ds.vo.astype(float) * scale)
     ds.uo.attrs["units"] = ds.vo.attrs["units"] = units
     out = open_currents(ds, region=(118, 119, 12, 13)).compute()
