@@ -195,3 +195,91 @@ def test_a_passage_wide_enough_for_the_grid_is_passed(tmp_path):
     assert r["on_land_m"] == 0.0
     (v,) = s["vehicles"]
     assert v["flight"]["max_speed_ratio"] <= 1.05
+
+
+def test_a_file_of_the_box_check_prints_is_enough(tmp_path, capsys):
+    import re
+
+    import yaml
+
+    doc = {"name": "boxed", "units": "SI", "start_date": "2024-03-01T06:00:00Z",
+           "domain": {"lon": [123.0, 126.0], "lat": [8.5, 10.5], "resolution": "10 km"},
+           "flow": {"kind": "currents", "path": "cmems.nc"}, "planning": {"t_max": "6 days"},
+           "vehicles": [{"name": "g", "start": "9°05'N 123°40'E", "goal": "9°30'N 125°10'E",
+                         "speed": "25 cm/s"}]}
+    path = tmp_path / "boxed.yaml"
+    path.write_text(yaml.safe_dump(doc), encoding="utf-8")
+    assert main(["check", str(path)]) == 2  # the file is not there yet: the box is printed first
+    out = capsys.readouterr().out
+    box = {k: float(v) for k, v in re.findall(r"--(\w+-\w+) (-?[\d.]+)\b", out)}
+    dates = re.findall(r"--(start|end)-datetime (\S+)", out)
+    # the points of a 1/12° file that lie inside the box, as a subsetting tool cuts them
+    step = 1 / 12
+
+    def inside(lo, hi):
+        return np.arange(np.ceil(box[lo] / step), np.floor(box[hi] / step) + 1) * step
+
+    lon = inside("minimum-longitude", "maximum-longitude")
+    lat = inside("minimum-latitude", "maximum-latitude")
+    (_, t0), (_, t1) = dates
+    times = np.arange(np.datetime64(t0, "h"), np.datetime64(t1, "h") + 1, np.timedelta64(6, "h"))
+    testing.write_cmems_like(tmp_path / "cmems.nc", lon=lon, lat=lat, times=times)
+    assert main(["run", str(path), "--out", str(tmp_path / "out"), "--quiet"]) == 0
+
+
+@pytest.fixture(scope="module")
+def forecast(tmp_path_factory):
+    """A CMEMS-like forecast: one file, and the same cut into days (as daily downloads are)."""
+    folder = tmp_path_factory.mktemp("forecast")
+    times = np.datetime64("2024-03-01T00:00") + np.arange(9) * np.timedelta64(1, "D")
+    testing.write_cmems_like(folder / "whole.nc", lon=np.arange(122.0, 127.01, 0.25),
+                             lat=np.arange(8.0, 11.01, 0.25), times=times)
+    with xr.open_dataset(folder / "whole.nc") as ds:
+        for k in range(0, 9, 3):
+            ds.isel(time=slice(k, k + 3)).to_netcdf(folder / f"day-{k}.nc")
+        ds.to_zarr(folder / "whole.zarr")
+    return folder
+
+
+def _mission(path, folder, out):
+    import yaml
+
+    doc = {"name": "forecast", "units": "SI", "start_date": "2024-03-01T12:00:00Z",
+           "domain": {"lon": [123.0, 126.0], "lat": [8.5, 10.5], "resolution": "10 km"},
+           "flow": {"kind": "currents", "path": path},
+           "vehicles": [{"name": "g", "start": "9°05'N 123°40'E", "goal": "9°30'N 125°10'E",
+                         "speed": "25 cm/s"}], "outputs": {"figure": False}}
+    scenario = folder / f"{out}.yaml"
+    scenario.write_text(yaml.safe_dump(doc), encoding="utf-8")
+    return main(["run", str(scenario), "--out", str(folder / out), "--quiet"])
+
+
+@pytest.mark.parametrize("path", ["day-*.nc", ["day-0.nc", "day-3.nc", "day-6.nc"], "whole.zarr"])
+def test_a_glob_a_list_and_zarr_read_as_the_one_file(forecast, path):
+    name = "glob" if isinstance(path, str) and "*" in path else "list" if isinstance(path, list) else "zarr"
+    assert _mission("whole.nc", forecast, f"whole-{name}") == 0
+    assert _mission(path, forecast, name) == 0
+    got, whole = (forecast / n / "routes.csv" for n in (name, f"whole-{name}"))
+    assert got.read_bytes() == whole.read_bytes()
+
+
+def test_an_opendap_url_that_cannot_be_reached_is_one_line(forecast, capsys):
+    assert _mission("https://127.0.0.1:9/thredds/dodsC/nothing", forecast, "url") == 2
+    err = capsys.readouterr().err
+    assert "cannot open it as OPeNDAP" in err and err.count("\n") == 1
+
+
+def test_a_glob_that_matches_nothing(forecast, capsys):
+    assert _mission("nothing-*.nc", forecast, "none") == 2
+    assert "flow.path = 'nothing-*.nc': no file matches" in capsys.readouterr().err
+
+
+def test_a_run_from_a_file_redraws_and_runs_again_from_its_own_folder(forecast, tmp_path, monkeypatch):
+    assert _mission("whole.nc", forecast, "redraw") == 0
+    out = forecast / "redraw"
+    kept = __import__("yaml").safe_load((out / "scenario.yaml").read_text())
+    assert kept["flow"]["path"] == str(forecast / "whole.nc")
+    monkeypatch.chdir(tmp_path)  # from elsewhere
+    assert main(["plot", str(out)]) == 0
+    assert main(["run", str(out / "scenario.yaml"), "--out", str(tmp_path / "again"), "--quiet"]) == 0
+    assert (tmp_path / "again" / "routes.csv").read_bytes() == (out / "routes.csv").read_bytes()

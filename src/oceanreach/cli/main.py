@@ -208,6 +208,7 @@ def _dispatch(parser, args) -> int:
         return 0
     if args.command == "check":
         spec, _, base = scenarios.load(args.scenario, args.set)
+        _print_download_box(spec)
         problem = scenarios.build(spec, base=base)
         print(f"{args.scenario}: valid; {len(spec.vehicles)} vehicles, {len(spec.formations)} formations, "
               f"{len(spec.obstacles)} obstacles on {problem.grid.nx} x {problem.grid.ny} cells")
@@ -238,6 +239,22 @@ def _run(spec, doc, base, out: Path, force: bool, quiet: bool, *, echo: bool = T
         _print_summary(summary)
         print(f"wrote {out}/")
     return 0
+
+
+def _print_download_box(spec) -> None:
+    """For a geographic scenario, the box a current file must cover (the planning grid's)."""
+    from oceanreach.scenarios.build import download_box
+
+    box = download_box(spec)
+    if box is None or getattr(spec.flow, "kind", None) != "currents":
+        return
+    (w, e), (s, n), (top, bottom), (t0, t1) = box["lon"], box["lat"], box["depth"], box["time"]
+    until = f"to {t1}Z" if t1 is not None else "for as long as the mission (set planning.t_max to know)"
+    print(f"{spec.name}: currents must cover lon {w:.2f}–{e:.2f}, lat {s:.2f}–{n:.2f}, depth "
+          f"{top:g}–{bottom:g} m, from {t0}Z {until}; with the copernicusmarine toolbox: "
+          f"--minimum-longitude {w:.2f} --maximum-longitude {e:.2f} --minimum-latitude {s:.2f} "
+          f"--maximum-latitude {n:.2f} --minimum-depth {top:g} --maximum-depth {bottom:g} "
+          f"--start-datetime {t0}" + (f" --end-datetime {t1}" if t1 is not None else ""))
 
 
 def _print_summary(summary: dict) -> None:

@@ -53,9 +53,11 @@ def open_currents(
 
     Parameters
     ----------
-    path : str, os.PathLike or xarray.Dataset
-        A NetCDF file, a Zarr folder, or an already open dataset. The layout is detected: Copernicus
-        Marine (``uo``, ``vo``), HYCOM (``water_u``, ``water_v``), else the variables whose
+    path : str, os.PathLike, list of them, or xarray.Dataset
+        A NetCDF file, a Zarr folder, files read as one (:func:`xarray.open_mfdataset`, combined
+        by their coordinates), an OPeNDAP URL (``https://...``), or an already open dataset. The
+        layout is detected: Copernicus Marine (``uo``, ``vo``), HYCOM (``water_u``, ``water_v``),
+        else the variables whose
         ``standard_name`` is ``eastward_sea_water_velocity`` / ``northward_sea_water_velocity`` (or
         their ``surface_`` and ``_assuming_no_tide`` variants).
     u, v : str, optional
@@ -66,7 +68,8 @@ def open_currents(
         and not cross the antimeridian.
     time : (start, end), optional
         ``datetime``, ``numpy.datetime64`` or ISO strings (UTC); one record before ``start`` and one
-        after ``end`` are kept, for interpolation in time. The window must lie inside the file.
+        after ``end`` are kept, for interpolation in time. The window must lie inside the file,
+        unless it has one time record or none: a steady field, kept whatever the window.
     depth : (top, bottom)
         Depth interval of the mean, m, positive down (paper, Section 5.3.2: 0–400 m).
     bottom : xarray.DataArray, optional
@@ -206,9 +209,18 @@ def regrid(ds: xr.Dataset, lon, lat, *, land=None) -> xr.Dataset:
 def _open(path, chunks):
     if isinstance(path, xr.Dataset):
         return path, str(path.encoding.get("source", "<xarray.Dataset>"))
+    if isinstance(path, str) and path.startswith(("http://", "https://")):
+        try:
+            return xr.open_dataset(path, chunks=chunks), path
+        except (OSError, ValueError, TypeError, ImportError) as exc:
+            raise InvalidInput(f"open_currents(path={path!r}): cannot open it as OPeNDAP (is the "
+                               f"server reachable from here? offline, download the file): {exc}") from None
+    if isinstance(path, list | tuple):
+        return _open_many([Path(p) for p in path], chunks)
     if not isinstance(path, str | os.PathLike):
         raise InvalidInput(
-            f"open_currents(path={path!r}): need a NetCDF file, a Zarr folder or an xarray.Dataset"
+            f"open_currents(path={path!r}): need a NetCDF file, a Zarr folder, a list of files, an "
+            "OPeNDAP URL or an xarray.Dataset"
         )
     p = Path(path)
     if not p.exists():
@@ -218,8 +230,25 @@ def _open(path, chunks):
     except (OSError, ValueError, TypeError, ImportError) as exc:
         raise InvalidInput(
             f"open_currents(path={str(p)!r}): cannot read it as NetCDF or Zarr "
-            f"(a Zarr folder needs the zarr package): {exc}"
+            f"(a Zarr folder needs the zarr package: pip install oceanreach[zarr]): {exc}"
         ) from exc
+
+
+def _open_many(paths: list, chunks):
+    """Files read as one dataset, combined by their coordinates (a forecast cut in days)."""
+    if not paths:
+        raise InvalidInput("open_currents(path=[]): need at least one file")
+    for p in paths:
+        if not p.exists():
+            raise InvalidInput(f"open_currents(path=[..., {str(p)!r}, ...]): no such file or folder")
+    source = f"{paths[0]} and {len(paths) - 1} more" if len(paths) > 1 else str(paths[0])
+    try:
+        return xr.open_mfdataset(paths, combine="by_coords", chunks=chunks if chunks is not None else {},
+                                 data_vars="minimal", coords="minimal", compat="override",
+                                 join="exact"), source
+    except (OSError, ValueError, TypeError, ImportError) as exc:
+        raise InvalidInput(f"open_currents(path={source}): cannot read the files as one dataset "
+                           f"(they must share the grid and follow one another in time): {exc}") from None
 
 
 def _detect(ds, u, v, source):
@@ -388,10 +417,8 @@ def _select(raw, region, time, source):
         if "time" not in raw.coords:
             raise InvalidInput(f"{source}: the time dimension has no coordinate values")
         values["time"], index["time"] = _sorted(raw.time.values, "time", source)
-        if time is not None:
+        if time is not None and raw.sizes["time"] > 1:  # (one record is a steady field: any time)
             index["time"], values["time"] = _time_window(values["time"], index["time"], time, source)
-    elif time is not None:
-        raise InvalidInput(f"open_currents(time={time!r}): {source} has no time dimension")
     raw = raw.isel({dim: _indexer(i) for dim, i in index.items()})
     return raw.assign_coords({dim: (dim, c, raw[dim].attrs) for dim, c in values.items()})
 
@@ -562,8 +589,8 @@ def _check(raw, weights, names, units, source):
             f"ocean currents stay below {MAX_SPEED:g} m/s: are the units right (units={units!r}; "
             "data in cm/s need units='cm/s')?"
         )
-    for var, name, gap in zip("uv", names, gaps, strict=True):
-        if gap.any():
+    for var, name, gap in zip("uv", names, gaps or (None, None), strict=True):
+        if gap is not None and gap.any():
             point = {d: int(i[0]) for d, i in zip(gap.dims, np.nonzero(gap.values), strict=True)}
             t = int(np.flatnonzero(raw[var].isel(point).isnull().values)[0])
             where = _where(raw, point)

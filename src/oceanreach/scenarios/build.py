@@ -108,6 +108,43 @@ def _geo(spec: S.Spec, progress):
     return Geo(region=region, projection=region.projection, coastline=coast, start_date=start), grid
 
 
+#: degrees beyond the planning grid's box that :func:`download_box` asks for: more than one grid
+#: step of a quarter-degree file
+DOWNLOAD_MARGIN = 0.3
+
+
+def download_box(spec: S.Spec) -> dict | None:
+    """What a current file must cover for the geographic scenario ``spec`` (None for a metric
+    one): ``{"lon": (west, east), "lat": (south, north), "depth": (top, bottom), "time": (start,
+    end or None)}`` — the planning grid's whole box (in its projection it reaches a little past
+    the region's lon/lat) and :data:`DOWNLOAD_MARGIN` more, so that a file of the grid points
+    inside it (as subsetting tools cut) still has one point beyond the grid on every side
+    (quarter-degree files included), rounded out to 0.01°; from ``start_date`` to
+    ``start_date + t_max`` (None without ``planning.t_max``), plus a day (one record beyond
+    each end, for daily files)."""
+    from oceanreach.geo import GeoRegion
+
+    d = spec.domain
+    if d is None or not d.geographic:
+        return None
+    try:
+        region = GeoRegion(lon=d.lon, lat=d.lat, resolution=d.resolution)
+    except InvalidInput as exc:
+        raise ScenarioError(f"domain: {str(exc).replace('GeoRegion.', '')}") from None
+    west, south, east, north = region.domain_bounds
+    m = DOWNLOAD_MARGIN
+    start = spec.start_date
+    start = np.datetime64(start.astimezone(_UTC).replace(tzinfo=None) if start.tzinfo else start, "s")
+    day = np.timedelta64(86400, "s")
+    t_max = spec.planning.t_max
+    depth = getattr(spec.flow, "depth", (0.0, 400.0))
+    return {"lon": (float(np.floor((west - m) * 100) / 100), float(np.ceil((east + m) * 100) / 100)),
+            "lat": (float(np.floor((south - m) * 100) / 100), float(np.ceil((north + m) * 100) / 100)),
+            "depth": tuple(float(v) for v in depth),
+            "time": (start - day,
+                     None if t_max is None else start + np.timedelta64(int(np.ceil(t_max)), "s") + day)}
+
+
 def _xy(geo: Geo, p) -> tuple[float, float]:
     x, y = geo.projection.forward(p[0], p[1])
     return float(x), float(y)
@@ -155,7 +192,7 @@ def _currents(spec, f: S.CurrentsFlow, geo: Geo, grid: Grid, base: Path, progres
     from oceanreach.flows.gridded import GriddedFlow
     from oceanreach.geo.currents import open_currents, regrid
 
-    path = _existing(base, f.path, "flow.path")
+    path = _sources(base, f.path)
     bottom = None
     if f.bottom is not None:
         with xr.open_dataset(_existing(base, f.bottom, "flow.bottom")) as bds:
@@ -165,7 +202,9 @@ def _currents(spec, f: S.CurrentsFlow, geo: Geo, grid: Grid, base: Path, progres
     t_last = spec.planning.t_max
     window = (geo.start_date, geo.date(t_last)) if t_last is not None else None
     if progress is not None:
-        progress.say(f"currents from {path.name}, mean over {f.depth[0]:g}–{f.depth[1]:g} m")
+        name = path if isinstance(path, str) else path[0].name if isinstance(path, list) else path.name
+        more = f" and {len(path) - 1} more" if isinstance(path, list) and len(path) > 1 else ""
+        progress.say(f"currents from {name}{more}, mean over {f.depth[0]:g}–{f.depth[1]:g} m")
     try:
         ds = open_currents(path, u=f.u, v=f.v, region=(west, east, south, north),
                            time=window, depth=f.depth, bottom=bottom)
@@ -173,6 +212,8 @@ def _currents(spec, f: S.CurrentsFlow, geo: Geo, grid: Grid, base: Path, progres
         on = regrid(ds, lon, lat, land=grid.land).compute()
     except InvalidInput as exc:
         raise ScenarioError(f"flow ({f.path}): {exc}") from None
+    if "time" not in on.dims:  # a steady field: one record, valid at every time
+        on = on.expand_dims(time=[geo.start_date])
     t = (on["time"].values - geo.start_date).astype("timedelta64[ms]").astype(float) / 1e3
     ux, uy = geo.projection.vectors_to_grid(lon[None], lat[None], on["u"].values, on["v"].values)
     out = xr.Dataset(
@@ -287,6 +328,24 @@ def _flow(spec: S.Spec, base: Path, progress):
             raise ScenarioError(f"flow: {exc}") from None
         return flow, ds
     raise AssertionError(f.kind)
+
+
+def _sources(base: Path, value):
+    """The current files ``flow.path`` names: an OPeNDAP URL as it is, a path (file or Zarr
+    store), or the files of a glob or a list (relative paths from ``base``, a glob's sorted)."""
+    if isinstance(value, str) and value.startswith(("http://", "https://")):
+        return value
+    if isinstance(value, list):
+        return [_existing(base, v, f"flow.path[{k}]") for k, v in enumerate(value)]
+    if any(c in value for c in "*?["):
+        pattern = Path(value).expanduser()
+        root = pattern.anchor if pattern.is_absolute() else base
+        found = sorted(Path(root).glob(str(pattern.relative_to(pattern.anchor) if pattern.is_absolute()
+                                               else pattern)))
+        if not found:
+            raise ScenarioError(f"flow.path = {value!r}: no file matches (in {root})")
+        return found
+    return _existing(base, value, "flow.path")
 
 
 def _existing(base: Path, value: str, key: str) -> Path:

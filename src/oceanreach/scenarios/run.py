@@ -152,7 +152,7 @@ def run(spec: S.Spec, out, *, doc: dict | None = None, base: Path | None = None,
     problem = build(spec, base=base, progress=report)
     plans = _plan(problem, report)
     with _staging(out) as stage:
-        summary = _write(problem, plans, stage, doc, report)
+        summary = _write(problem, plans, stage, doc, report, base)
     report.done()
     return summary
 
@@ -295,7 +295,7 @@ def _formation(problem: Problem, f: S.Formation, settings, report) -> dict:
 
 # ---- outputs ------------------------------------------------------------------------------
 
-def _write(problem: Problem, plans: dict, stage: Path, doc, report) -> dict:
+def _write(problem: Problem, plans: dict, stage: Path, doc, report, base=None) -> dict:
     import oceanreach
     from oceanreach.scenarios.catalogue import dump
 
@@ -346,8 +346,8 @@ def _write(problem: Problem, plans: dict, stage: Path, doc, report) -> dict:
                                         start_date=geo.start_date if geo else None),
                      stage / "formations.nc")
     as_run = {"oceanreach": oceanreach.__version__,
-              **{k: v for k, v in (doc if doc is not None else spec.model_dump(mode="json")).items()
-                 if k != "oceanreach"}}
+              **{k: v for k, v in _absolute(doc if doc is not None else spec.model_dump(mode="json"),
+                                            base).items() if k != "oceanreach"}}
     from oceanreach.files import atomic_write
 
     with atomic_write(stage / "scenario.yaml") as fh:
@@ -358,6 +358,27 @@ def _write(problem: Problem, plans: dict, stage: Path, doc, report) -> dict:
 
         draw(stage, problem, plans=plans)
     return summary
+
+
+def _absolute(doc: dict, base) -> dict:
+    """``doc`` with the files its flow names as absolute paths (relative ones start from
+    ``base``, the scenario file's folder): the run's ``scenario.yaml`` then runs, and redraws,
+    from anywhere."""
+    flow = doc.get("flow")
+    if not isinstance(flow, dict):
+        return doc
+    root = Path(base) if base is not None else Path.cwd()
+
+    def absolute(v):
+        if isinstance(v, list):
+            return [absolute(x) for x in v]
+        if not isinstance(v, str) or v.startswith(("http://", "https://")):
+            return v
+        if Path(v).expanduser().is_absolute():
+            return v
+        return str((root / v).resolve())
+
+    return {**doc, "flow": {k: absolute(v) if k in ("path", "bottom") else v for k, v in flow.items()}}
 
 
 def _geo_outputs(stage: Path, problem: Problem, routes: list, blind: list) -> dict:

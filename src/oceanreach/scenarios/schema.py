@@ -197,7 +197,9 @@ class CurrentsFlow(Section):
     averaged over ``depth`` (geographic domains only)."""
 
     kind: Literal["currents"]
-    path: Annotated[str, Field(min_length=1)]
+    # a file, a Zarr store, a glob ("hycom/*.nc"), a list of files, or an OPeNDAP URL
+    path: Annotated[str, Field(min_length=1)] | Annotated[list[Annotated[str, Field(min_length=1)]],
+                                                          Field(min_length=1)]
     u: str | None = None  # variable names; found by layout or CF standard name when absent
     v: str | None = None
     depth: tuple[Annotated[Length, Field(ge=0)], Annotated[Length, Field(gt=0)]] = (0.0, 400.0)
