@@ -116,6 +116,20 @@ class FormationResult:
     def gamma_max(self) -> float:
         return float(np.max(self.gamma))
 
+    def to_dataframe(self):
+        """γ(t) and the polygon's sides over the mission as a ``pandas.DataFrame`` indexed by
+        time: ``gamma``, ``side_1`` … ``side_m``."""
+        import pandas as pd
+
+        sides = {f"side_{k + 1}": self.sides[:, k] for k in range(self.sides.shape[1])}
+        columns = {"gamma": self.gamma, **sides}
+        return pd.DataFrame(columns, index=pd.Index(self.t, name="t"))
+
+    def __repr__(self) -> str:
+        return (f"FormationResult({len(self.routes)} vehicles, {len(self.optimisations)} optimisations, "
+                f"γ mean {self.gamma_mean:.3g} max {self.gamma_max:.3g}, sides {self.sides.min():.3g}–"
+                f"{self.sides.max():.3g}, {len(self.events)} events)")
+
     def summary(self) -> dict:
         return {
             "gamma_mean": self.gamma_mean, "gamma_max": self.gamma_max,

@@ -35,6 +35,24 @@ class ReachResult:
     #: same solve (:func:`oceanreach.planning.backtrack.backtrack`)
     derived: dict = field(default_factory=dict, repr=False)
 
+    def __repr__(self) -> str:
+        reached = np.isfinite(self.arrival) & self.grid.water
+        times = ", ".join("unreached" if t is None or not np.isfinite(t) else f"{t:.6g}"
+                          for t in self.goal_times)
+        start = tuple(float(v) for v in self.start)
+        return (f"ReachResult({self.grid.nx}×{self.grid.ny} cells, start={start}, "
+                f"speed={self.speed:g}, t0={self.t0:g}, t_end={self.t_end:.6g}, reached "
+                f"{100.0 * reached.sum() / max(int(self.grid.water.sum()), 1):.0f} % of the water, "
+                f"goal times [{times}])")
+
+    def to_xarray(self):
+        """The arrival-time field and six fronts as a CF-1.8 ``xarray.Dataset`` (what
+        ``reach.nc`` holds for one solve, see :func:`oceanreach.io.outputs.reach_dataset`)."""
+        from oceanreach.io.outputs import reach_dataset
+
+        return reach_dataset([{"label": "solve", "result": self, "vehicles": [],
+                               "obstacles": bool(self.obstacles)}])
+
     @property
     def arrival_time(self):
         """The arrival-time field as an ``xarray.DataArray`` (dims y, x)."""

@@ -34,9 +34,15 @@ ENV_VAR = "OCEANREACH_CACHE"
 
 
 def default_cache_dir() -> Path:
-    """``$OCEANREACH_CACHE`` if set, else ``~/.cache/oceanreach``."""
+    """``$OCEANREACH_CACHE`` if set, else the user's cache folder for oceanreach (platformdirs:
+    ``~/.cache/oceanreach`` on Linux, or under ``$XDG_CACHE_HOME``; ``~/Library/Caches`` on
+    macOS; ``%LOCALAPPDATA%`` on Windows)."""
     env = os.environ.get(ENV_VAR)
-    return Path(env).expanduser() if env else Path.home() / ".cache" / "oceanreach"
+    if env:
+        return Path(env).expanduser()
+    import platformdirs
+
+    return Path(platformdirs.user_cache_dir("oceanreach", appauthor=False))
 
 
 def _config_name(factory: Callable) -> str:

@@ -126,6 +126,14 @@ class Route:
             **({"clearances": [c.summary() for c in self.clearances]} if self.clearances else {}),
         }
 
+    def to_dataframe(self):
+        """The stored points as a ``pandas.DataFrame``: ``t``, ``x``, ``y``, ``heading``
+        (radians from +x) and ``speed`` (through the water, from each point on)."""
+        import pandas as pd
+
+        return pd.DataFrame({"t": self.t, "x": self.xy[:, 0], "y": self.xy[:, 1], "heading": self.heading,
+                             "speed": self.speed_at(self.t)})
+
     def __repr__(self) -> str:
         return (
             f"Route({self.name!r}, start={self.start}, goal={self.goal}, t0={self.t0:g}, "
