@@ -51,3 +51,44 @@ def test_log_level_and_threads(tmp_path, capsys):
 def test_warmup(capsys):
     assert main(["warmup"]) == 0
     assert capsys.readouterr().out.startswith("kernels ready (")
+
+
+class _Terminal:
+    """A stream that says it is a terminal."""
+
+    def __init__(self):
+        self.text = []
+
+    def isatty(self):
+        return True
+
+    def write(self, s):
+        self.text.append(s)
+
+    def flush(self):
+        pass
+
+
+def test_bars_with_percentage_on_a_terminal_and_none_elsewhere():
+    import io
+    import time
+
+    from oceanreach.cli.progress import Progress
+
+    term = _Terminal()
+    report = Progress(term)
+    update = report.front("front", 0.0, 10.0)
+    time.sleep(0.25)  # (a bar redraws at most five times a second)
+    update(5.0, 40)
+    report.done()
+    shown = "".join(term.text)
+    assert "front ≈ 50%" in shown and "t = 5, 40 steps" in shown
+    count = report.count("optimisations")
+    time.sleep(0.25)
+    count(3, 4)
+    report.done()
+    assert "3/4" in "".join(term.text) and "75%" in "".join(term.text)
+    plain = io.StringIO()
+    quiet = Progress(plain)
+    assert quiet.front("front", 0.0, 10.0) is None and quiet.count("x") is None
+    assert plain.getvalue() == ""

@@ -39,10 +39,14 @@ class Progress:
             self._bar = None
 
     def _new_bar(self, **kwargs):
+        import shutil
+
         from tqdm import tqdm
 
         self._close()
-        self._bar = tqdm(file=self.stream, leave=False, dynamic_ncols=True, mininterval=0.2, **kwargs)
+        size = shutil.get_terminal_size((80, 24))  # (a terminal that says 0 × 0: tqdm would hide the bar)
+        self._bar = tqdm(file=self.stream, leave=False, ncols=min(size.columns or 80, 100),
+                         nrows=size.lines or 24, mininterval=0.2, **kwargs)
         return self._bar
 
     def say(self, message: str) -> None:
@@ -55,14 +59,14 @@ class Progress:
         if not self.bars or t0 is None or t_estimate is None or not t_estimate > t0:
             return None
         scale = 1000.0 / (t_estimate - t0)  # the bar counts thousandths of the estimate
-        bar = self._new_bar(total=1000, bar_format="  front ≈{percentage:3.0f}% |{bar}| "
-                                                   "{postfix} [{elapsed}<≈{remaining}]")
+        bar = self._new_bar(total=1000, bar_format="  front ≈{percentage:3.0f}% |{bar}| {desc} "
+                                                   "[{elapsed}<≈{remaining}]")
 
         def update(t: float, steps: int) -> None:
             done = (t - t0) * scale
             if done >= 0.99 * bar.total:  # past the estimate: push it on
                 bar.total = int(done / 0.9) + 1
-            bar.set_postfix_str(f"t = {t:.5g}, {steps} steps", refresh=False)
+            bar.set_description_str(f"t = {t:.5g}, {steps} steps", refresh=False)
             bar.update(max(0, int(done) - bar.n))
 
         return update
