@@ -237,7 +237,7 @@ def forecast(tmp_path_factory):
     with xr.open_dataset(folder / "whole.nc") as ds:
         for k in range(0, 9, 3):
             ds.isel(time=slice(k, k + 3)).to_netcdf(folder / f"day-{k}.nc")
-        ds.to_zarr(folder / "whole.zarr")
+        ds.to_zarr(folder / "whole.zarr", zarr_format=2)  # (consolidated metadata is format 2)
     return folder
 
 
