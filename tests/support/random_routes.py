@@ -112,8 +112,11 @@ def check(route, flow, land, cell: float, spacing: float, vmax: float, tally: Ta
         tally.too_fast += 1
         tally.failures.append({"check": "too fast", **where, "ratio": float(ratio)})
     straight = float(np.hypot(*(np.asarray(route.goal) - np.asarray(route.start))))
-    if route.arrival_time - route.t0 < straight / (route.speed + vmax) * (1 - 1e-12):
+    bound = straight / (route.speed + vmax)
+    if route.arrival_time - route.t0 < bound * (1 - 1e-12):
         tally.below_bound += 1
+        tally.failures.append({"check": "below the bound", **where, "duration": float(route.duration),
+                               "bound": float(bound)})
     front = route.info["front_arrival"]
     tally.front.append((route.arrival_time - front) / (front - route.t0))
 
