@@ -347,24 +347,21 @@ def _normalise(ds, names, source):
 def _speed_factor(da, source):
     """Factor from the units of ``da`` to m/s (any speed UDUNITS spells: "m s-1", "meter
     second-1" as ROMS writes it, "m sec-1", "mm/s", "knots", ...)."""
-    import tokenize
-
     import pint
 
-    from oceanreach.scenarios.units import registry
+    from oceanreach.scenarios.units import factor
 
     units = str(da.attrs.get("units", ""))
-    ureg = registry()
-    if units.strip():
-        try:
-            return float(ureg.Quantity(1.0, ureg.Unit(units)).to("m/s").magnitude)
-        except (pint.errors.PintError, tokenize.TokenError, SyntaxError, AttributeError, ValueError,
-                TypeError, AssertionError):
-            pass
-    raise InvalidInput(
-        f"variable {da.name!r} in {source} has units {units!r}; need a speed (e.g. 'm s-1', 'm/s', "
-        f"'cm/s', 'knots'): set ds[{str(da.name)!r}].attrs['units']"
-    )
+    try:
+        scale = factor(units, "m/s") if units.strip() else None
+    except pint.errors.DimensionalityError:
+        scale = None
+    if scale is None:
+        raise InvalidInput(
+            f"variable {da.name!r} in {source} has units {units!r}; need a speed (e.g. 'm s-1', "
+            f"'m/s', 'cm/s', 'knots'): set ds[{str(da.name)!r}].attrs['units']"
+        )
+    return scale
 
 
 def _wrap(lon):

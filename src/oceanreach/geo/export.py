@@ -117,6 +117,24 @@ def _point(lonlat, **properties) -> dict:
     return {"type": "Feature", "geometry": {"type": "Point", "coordinates": lonlat}, "properties": properties}
 
 
+def _line(tr: _Track) -> dict:
+    r = tr.route
+    return {
+        "type": "Feature",
+        "geometry": {"type": "LineString",
+                     "coordinates": [[float(a), float(b)] for a, b in zip(tr.lon, tr.lat, strict=True)]},
+        "properties": {
+            "name": str(r.name), "speed_m_s": float(r.speed),
+            "start_lon": tr.start[0], "start_lat": tr.start[1],
+            "goal_lon": tr.goal[0], "goal_lat": tr.goal[1],
+            "departure": tr.departure, "arrival": tr.arrival,
+            "duration_s": float(r.duration), "length_m": float(r.length),
+            "coordTimes": tr.times,
+            **({"coordSpeeds_m_s": tr.speeds} if tr.speeds is not None else {}),
+        },
+    }
+
+
 def write_geojson(path, routes: Route | Sequence[Route], projection: LocalProjection, release,
                   *, layer: str = "routes", max_vertices: int = MAX_VERTICES) -> dict:
     """Write routes as a GeoJSON FeatureCollection (RFC 7946: WGS84 lon/lat, 6 decimals) of
@@ -160,20 +178,7 @@ def write_geojson(path, routes: Route | Sequence[Route], projection: LocalProjec
             features.append(_point(tr.goal, name=f"{r.name} goal", route=str(r.name), role="goal",
                                    time=tr.arrival))
             continue
-        features.append({
-            "type": "Feature",
-            "geometry": {"type": "LineString",
-                         "coordinates": [[float(a), float(b)] for a, b in zip(tr.lon, tr.lat, strict=True)]},
-            "properties": {
-                "name": str(r.name), "speed_m_s": float(r.speed),
-                "start_lon": tr.start[0], "start_lat": tr.start[1],
-                "goal_lon": tr.goal[0], "goal_lat": tr.goal[1],
-                "departure": tr.departure, "arrival": tr.arrival,
-                "duration_s": float(r.duration), "length_m": float(r.length),
-                "coordTimes": tr.times,
-                **({"coordSpeeds_m_s": tr.speeds} if tr.speeds is not None else {}),
-            },
-        })
+        features.append(_line(tr))
     doc = {"type": "FeatureCollection", "features": features}
     text = json.dumps(doc, allow_nan=False, ensure_ascii=False) + "\n"
     with atomic_write(path, "wb") as fh:  # bytes: RFC 8259 text is UTF-8 whatever the locale

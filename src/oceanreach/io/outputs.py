@@ -103,20 +103,7 @@ def reach_dataset(solves: Sequence[dict], *, n_fronts: int = 6, units: dict | No
     lu, tu = u.get("length", "1"), u.get("time", "1")
     grid = solves[0]["result"].grid
     arrival = np.stack([np.asarray(s["result"].arrival, dtype=float) for s in solves])
-    times, owners, node_count, part_count, xs, ys = [], [], [], [], [], []
-    for k, s in enumerate(solves):
-        r = s["result"]
-        ends = [float(t) for t in r.goal_times if t is not None and np.isfinite(t)]
-        t_last = min(max(ends) if ends else float(np.nanmax(r.arrival)), float(r.t_end))
-        for t in np.linspace(r.t0, t_last, n_fronts + 1)[1:] if n_fronts else []:
-            lines = [ln for ln in r.fronts([t])[0] if len(ln) >= 2]
-            times.append(float(t))
-            owners.append(k)
-            node_count.append(sum(len(ln) for ln in lines))
-            for ln in lines:
-                part_count.append(len(ln))
-                xs.append(ln[:, 0])
-                ys.append(ln[:, 1])
+    times, owners, node_count, part_count, xs, ys = _front_lines(solves, n_fronts)
     ds = xr.Dataset(
         {
             "arrival_time": (("solve", "y", "x"), arrival, {
@@ -172,6 +159,27 @@ def reach_dataset(solves: Sequence[dict], *, n_fronts: int = 6, units: dict | No
     if projection is not None:
         ds = georeference(ds, projection, grid_vars=gridded)
     return ds
+
+
+def _front_lines(solves, n_fronts: int):
+    """The fronts of each solve, evenly spaced from release to its last arrival, as the arrays
+    of CF line geometries: per front its time, solve and node count; per line its node count;
+    the nodes' x and y."""
+    times, owners, node_count, part_count, xs, ys = [], [], [], [], [], []
+    for k, s in enumerate(solves):
+        r = s["result"]
+        ends = [float(t) for t in r.goal_times if t is not None and np.isfinite(t)]
+        t_last = min(max(ends) if ends else float(np.nanmax(r.arrival)), float(r.t_end))
+        for t in np.linspace(r.t0, t_last, n_fronts + 1)[1:] if n_fronts else []:
+            lines = [ln for ln in r.fronts([t])[0] if len(ln) >= 2]
+            times.append(float(t))
+            owners.append(k)
+            node_count.append(sum(len(ln) for ln in lines))
+            for ln in lines:
+                part_count.append(len(ln))
+                xs.append(ln[:, 0])
+                ys.append(ln[:, 1])
+    return times, owners, node_count, part_count, xs, ys
 
 
 def formations_dataset(groups: Sequence[dict], *, units: dict | None = None, start_date=None):

@@ -336,15 +336,7 @@ def _write(problem: Problem, plans: dict, stage: Path, doc, report, base=None) -
         grid={"x": list(problem.grid.x), "y": list(problem.grid.y), "shape": list(problem.grid.shape),
               "land_cells": int(problem.grid.land.sum()) if problem.grid.land is not None else 0},
     )
-    if spec.outputs.netcdf and plans["solves"]:
-        write_netcdf(reach_dataset(plans["solves"], n_fronts=spec.outputs.fronts, units=u,
-                                   projection=geo.projection if geo else None,
-                                   start_date=geo.start_date if geo else None),
-                     stage / "reach.nc")
-    if plans["formations"]:
-        write_netcdf(formations_dataset(plans["formations"], units=u,
-                                        start_date=geo.start_date if geo else None),
-                     stage / "formations.nc")
+    _write_netcdf(stage, plans, spec, u, geo)
     as_run = {"oceanreach": oceanreach.__version__,
               **{k: v for k, v in _absolute(doc if doc is not None else spec.model_dump(mode="json"),
                                             base).items() if k != "oceanreach"}}
@@ -358,6 +350,20 @@ def _write(problem: Problem, plans: dict, stage: Path, doc, report, base=None) -
 
         draw(stage, problem, plans=plans)
     return summary
+
+
+def _write_netcdf(stage: Path, plans: dict, spec: S.Spec, u: dict, geo) -> None:
+    """``reach.nc`` (if asked for) and ``formations.nc`` (if there are formations), CF-1.8,
+    georeferenced in geographic runs."""
+    if spec.outputs.netcdf and plans["solves"]:
+        write_netcdf(reach_dataset(plans["solves"], n_fronts=spec.outputs.fronts, units=u,
+                                   projection=geo.projection if geo else None,
+                                   start_date=geo.start_date if geo else None),
+                     stage / "reach.nc")
+    if plans["formations"]:
+        write_netcdf(formations_dataset(plans["formations"], units=u,
+                                        start_date=geo.start_date if geo else None),
+                     stage / "formations.nc")
 
 
 def _absolute(doc: dict, base) -> dict:

@@ -18,7 +18,7 @@ from typing import Literal
 
 from oceanreach.errors import InvalidInput
 
-__all__ = ["Dimension", "System", "quantity", "registry"]
+__all__ = ["Dimension", "System", "factor", "quantity", "registry"]
 
 Dimension = Literal["length", "speed", "time"]
 System = Literal["nondimensional", "SI"]
@@ -90,7 +90,10 @@ def registry():
     return units
 
 
-def _convert(number: float, unit: str, dimension: str, pre: str) -> float:
+def factor(unit: str, to: str) -> float | None:
+    """How many ``to`` one ``unit`` is (``unit`` in UDUNITS or pint spelling, ``NM`` the
+    nautical mile); None when ``unit`` is not a unit pint reads. Raises pint's
+    ``DimensionalityError`` when it is one of another dimension."""
     import tokenize
 
     import pint
@@ -98,13 +101,22 @@ def _convert(number: float, unit: str, dimension: str, pre: str) -> float:
     ureg = registry()
     spelled = re.sub(r"\b\w+\b", lambda m: _ALIASES.get(m.group(0), m.group(0)), unit)
     try:
-        q = ureg.Quantity(number, ureg.Unit(spelled))
+        parsed = ureg.Unit(spelled)
     except (pint.errors.PintError, tokenize.TokenError, SyntaxError, AttributeError, ValueError,
             TypeError, AssertionError):
-        raise InvalidInput(f"{pre}unknown unit {unit!r}; give a {dimension} such as "
-                           f"{EXAMPLES[dimension]}") from None
+        return None
+    return float(ureg.Quantity(1.0, parsed).to(to).magnitude)
+
+
+def _convert(number: float, unit: str, dimension: str, pre: str) -> float:
+    import pint
+
     try:
-        return float(q.to(SI[dimension]).magnitude)
-    except pint.errors.DimensionalityError:
-        raise InvalidInput(f"{pre}{unit!r} is not a {dimension} unit ({q.dimensionality}); give a "
+        scale = factor(unit, SI[dimension])
+    except pint.errors.DimensionalityError as exc:
+        raise InvalidInput(f"{pre}{unit!r} is not a {dimension} unit ({exc.dim1}); give a "
                            f"{dimension} such as {EXAMPLES[dimension]}") from None
+    if scale is None:
+        raise InvalidInput(f"{pre}unknown unit {unit!r}; give a {dimension} such as "
+                           f"{EXAMPLES[dimension]}")
+    return number * scale
