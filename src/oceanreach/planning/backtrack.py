@@ -41,6 +41,10 @@ from oceanreach.planning.walk import Walk
 
 __all__ = ["arrival_gradient", "backtrack", "first_arrival"]
 
+#: how much faster than the vehicle, relatively, the walk's times may be on a stretch and still
+#: be its schedule (round-off; beyond it the polyline is flown at F)
+HELD = 1e-12
+
 def arrival_gradient(result: ReachResult) -> tuple[np.ndarray, np.ndarray]:
     """``∇T`` at the cell centres, shapes (ny, nx); NaN where T is unknown."""
     return axis_gradient(result.arrival, result.grid)
@@ -383,7 +387,11 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
             clear=lambda a, b: clear_one(xy[a][0], xy[a][1], xy[b][0], xy[b][1], *coast_args, geom))
         heading, speeds = kept_on_time(xy, times, flow)
         schedule = (times, xy, heading, speeds)
-        best = schedule if np.max(speeds) <= TOLERANCE * F else None
+        # the walk's times where the vehicle holds them (never faster than F: a schedule faster
+        # on a few short stretches would arrive before the vehicle can); up to TOLERANCE × F (at
+        # the edge of the directions a current lets it hold) only where no flight at F holds
+        best = schedule if np.max(speeds) <= F * (1.0 + HELD) else None
+        edge = schedule if np.max(speeds) <= TOLERANCE * F else None
         if arrive_at is not None:
             # at one fraction of the speed throughout, if that arrives then; a formation's
             # segment that no flight holds is its schedule (the speed through the water it needs
@@ -400,6 +408,7 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
                 if (best is None or t2[-1] < best[0][-1]) and \
                         _clear_of_obstacles(result.obstacles, t2, path, cell):
                     best = (t2, path, heading2, None)
+            best = best or edge
         if best is None:
             k = int(np.argmax(speeds))
             raise BacktrackFailure(
