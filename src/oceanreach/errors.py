@@ -7,7 +7,20 @@ field, the offending value and what would be valid.
 from __future__ import annotations
 
 __all__ = ["BacktrackFailure", "FlowError", "InvalidInput", "ObstacleViolation", "PlanningError",
-           "UnreachableGoal"]
+           "UnreachableGoal", "brief", "shown"]
+
+
+def brief(exc: BaseException, most: int = 120) -> str:
+    """An exception of a library as one short line: its type and the start of its message."""
+    text = " ".join(str(exc).split())
+    text = text if len(text) <= most else text[:most - 3] + "..."
+    return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
+
+
+def shown(value, most: int = 60) -> str:
+    """``repr(value)`` for a message, cut to ``most`` characters (``...`` marking the cut)."""
+    text = repr(value)
+    return text if len(text) <= most else text[:most - 3] + "..."
 
 
 class PlanningError(Exception):
@@ -37,15 +50,18 @@ class UnreachableGoal(PlanningError):
     ``goals`` the indices of the goals not reached, ``enclosed`` those of them in water the grid
     does not join to the start's, and ``passage`` the narrowest passage the grid closes there
     (a :class:`~oceanreach.passages.Passage`), or None: what a caller needs to say it again in
-    its user's units.
+    its user's units. ``stopped``: the front filled the water it can reach and stopped (no
+    later ``t_max`` reaches the goals either).
     """
 
-    def __init__(self, message: str, *, result=None, goals=(), enclosed=(), passage=None) -> None:
+    def __init__(self, message: str, *, result=None, goals=(), enclosed=(), passage=None,
+                 stopped: bool = False) -> None:
         super().__init__(message)
         self.result = result
         self.goals = tuple(goals)
         self.enclosed = tuple(enclosed)
         self.passage = passage
+        self.stopped = stopped
 
 
 class ObstacleViolation(PlanningError):

@@ -7,17 +7,84 @@ Cells are finite volumes: ``nx`` cells along x and ``ny`` along y, with centres 
 
 from __future__ import annotations
 
+import numbers
 from dataclasses import dataclass, field
 
 import numba as nb
 import numpy as np
 
 from oceanreach.coast import Coast
-from oceanreach.errors import InvalidInput
+from oceanreach.errors import InvalidInput, shown
 
-__all__ = ["Grid"]
+__all__ = ["MAX_CELLS", "Grid"]
 
 _NO_LAND = np.zeros((1, 1), dtype=np.bool_)
+
+#: Default bound on a grid's cells: at about :data:`SOLVE_BYTES_PER_CELL` a solve on 25 million
+#: cells takes some 4 GiB, what a laptop can hold.
+MAX_CELLS = 25_000_000
+#: Peak memory of :func:`oceanreach.plan` per cell: the level-set buffers, the arrival-time
+#: field, the coast's face arrays and the flow's samples (measured 171–173 bytes on 1000² and
+#: 2000² grids). Kept level sets (among moving obstacles) add at most 1 GiB.
+SOLVE_BYTES_PER_CELL = 172
+
+
+def _count(value) -> int | None:
+    # a cell count: an integer (Python or NumPy), never a bool, a float or a string
+    if isinstance(value, bool | np.bool_) or not isinstance(value, numbers.Integral):
+        return None
+    return int(value)
+
+
+def _extent(name: str, value) -> tuple[float, float]:
+    """``value`` as the finite bounds ``(lower, upper)`` of an axis, upper > lower."""
+    try:
+        lo, hi = (float(v) for v in value)
+    except (TypeError, ValueError):
+        lo = hi = float("nan")
+    if not (np.isfinite(lo) and np.isfinite(hi) and hi > lo):
+        raise InvalidInput(f"Grid.{name} = {shown(value)}: need finite (lower, upper) with "
+                           "upper > lower")
+    return lo, hi
+
+
+def _shape(shape) -> tuple[int, int]:
+    """``shape`` as two cell counts ``(nx, ny)``, each at least 4."""
+    given = shown(shape)
+    try:
+        size = len(shape)
+    except TypeError:
+        raise InvalidInput(f"Grid.shape = {given}: need two integers (nx, ny) >= 4") from None
+    if size != 2:
+        raise InvalidInput(f"Grid.shape = {given}: need two integers (nx, ny) >= 4; got {size} values")
+    counts = tuple(shape)
+    for n in counts:
+        if _count(n) is None:
+            raise InvalidInput(f"Grid.shape = {given}: need two integers (nx, ny) >= 4; got "
+                               f"{shown(n, 20)} ({type(n).__name__})")
+    nx, ny = (int(n) for n in counts)
+    if nx < 4 or ny < 4:
+        raise InvalidInput(f"Grid.shape = {given}: need at least 4 cells along each axis")
+    return nx, ny
+
+
+def _check_size(shape: tuple[int, int], max_cells) -> int:
+    """Raise :class:`InvalidInput` when ``shape`` has more than ``max_cells`` cells, with the
+    memory it would take; return ``max_cells``."""
+    limit = _count(max_cells)
+    if limit is None or limit < 16:
+        raise InvalidInput(f"Grid.max_cells = {shown(max_cells)}: need an integer >= 16 "
+                           f"(default {MAX_CELLS:_})")
+    cells = shape[0] * shape[1]
+    if cells > limit:
+        gib = 2.0**30
+        raise InvalidInput(
+            f"Grid.shape = {shape}: {cells:,} cells, more than max_cells = {limit:,}; one float64 "
+            f"field takes {8 * cells / gib:.3g} GiB and a solve about "
+            f"{SOLVE_BYTES_PER_CELL * cells / gib:.3g} GiB ({SOLVE_BYTES_PER_CELL} bytes a cell, plus "
+            f"up to 1 GiB of kept level sets among moving obstacles): use fewer cells, or pass "
+            f"max_cells={cells} if the machine has the memory")
+    return limit
 
 
 @nb.njit(cache=True)
@@ -58,27 +125,26 @@ class Grid:
         outline of its land cells), or polygons in the grid's coordinates (the coast itself, at
         any scale: land thinner than a cell still blocks the front). :attr:`land` is then the
         mask of the cell centres inside the polygons, and :attr:`coast` the coast's geometry.
+    max_cells : int
+        Largest ``nx * ny`` accepted, default 25 000 000 (:data:`MAX_CELLS`). A solve keeps the
+        arrival-time field and about twenty other fields of the grid's size (some 172 bytes a
+        cell, 4 GiB at the default), and up to 1 GiB of level sets among moving obstacles; a
+        larger grid is refused before anything is built on it, with its estimate. Raise it to
+        plan on a larger grid on a machine with the memory.
     """
 
     x: tuple[float, float]
     y: tuple[float, float]
     shape: tuple[int, int]
     land: np.ndarray | None = field(default=None)
+    max_cells: int = MAX_CELLS
 
     def __post_init__(self) -> None:
         for name in ("x", "y"):
-            lo, hi = (float(v) for v in getattr(self, name))
-            if not (np.isfinite(lo) and np.isfinite(hi) and hi > lo):
-                raise InvalidInput(
-                    f"Grid.{name} = {getattr(self, name)!r}: need finite (lower, upper) with upper > lower"
-                )
-            object.__setattr__(self, name, (lo, hi))
-        try:
-            nx, ny = (int(n) for n in self.shape)
-        except (TypeError, ValueError):
-            raise InvalidInput(f"Grid.shape = {self.shape!r}: need two integers (nx, ny)") from None
-        if nx < 4 or ny < 4:
-            raise InvalidInput(f"Grid.shape = {self.shape!r}: need at least 4 cells along each axis")
+            object.__setattr__(self, name, _extent(name, getattr(self, name)))
+        nx, ny = _shape(self.shape)
+        # before any work on the cells (rasterising polygons, the coast's face arrays)
+        object.__setattr__(self, "max_cells", _check_size((nx, ny), self.max_cells))
         object.__setattr__(self, "shape", (nx, ny))
         geometry = None
         if self.land is not None and hasattr(self.land, "geom_type"):
@@ -185,12 +251,10 @@ class Grid:
     def with_land(self, land) -> Grid:
         """A copy of this grid with land: a mask array, shapely polygons (grid coordinates), or a
         predicate ``land(x, y) -> bool array`` evaluated at the cell centres."""
-        if hasattr(land, "geom_type"):
-            return Grid(x=self.x, y=self.y, shape=self.shape, land=land)
-        if callable(land):
+        if callable(land) and not hasattr(land, "geom_type"):
             X, Y = np.meshgrid(self.xc, self.yc)
             land = np.asarray(land(X, Y), dtype=bool)
-        return Grid(x=self.x, y=self.y, shape=self.shape, land=land)
+        return Grid(x=self.x, y=self.y, shape=self.shape, land=land, max_cells=self.max_cells)
 
     # ------------------------------------------------------------------ points
     def contains(self, x: float, y: float) -> bool:

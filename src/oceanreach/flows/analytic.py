@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from oceanreach.errors import InvalidInput
+from oceanreach.errors import FlowError, InvalidInput, PlanningError, brief, shown
 from oceanreach.flows.base import Flow
 
 __all__ = ["FunctionFlow", "KinematicDoubleGyre", "RigidRotation", "Uniform"]
@@ -57,6 +57,13 @@ class FunctionFlow(Flow):
         at every step.
     max_speed : float, optional
         Bound on ``|V|``; when omitted the solver bounds the speed from its samples.
+
+    Raises
+    ------
+    FlowError
+        From :meth:`velocity`, naming this flow, when ``fn`` raises (chained to its error; an
+        oceanreach error passes as it is), returns something other than a pair, or returns
+        complex values, non-numbers or arrays that do not broadcast to the points' shape.
     """
 
     def __init__(
@@ -79,10 +86,43 @@ class FunctionFlow(Flow):
         self._max_speed = max_speed
 
     def velocity(self, x, y, t):
-        u, v = self.fn(x, y, t)
         shape = np.broadcast_shapes(np.shape(x), np.shape(y))
-        return (np.broadcast_to(np.asarray(u, dtype=float), shape),
-                np.broadcast_to(np.asarray(v, dtype=float), shape))
+        u, v = self._pair(self._call(x, y, t))
+        return self._component("u", u, shape), self._component("v", v, shape)
+
+    def _call(self, x, y, t):
+        try:
+            return self.fn(x, y, t)
+        except PlanningError:
+            raise
+        except Exception as exc:
+            raise FlowError(f"{self!r} raised {brief(exc, 60)} at t = {str(t)[:24]}; fn(x, y, t) "
+                            "must return the current (u, v) at the points") from exc
+
+    def _pair(self, out):
+        try:
+            u, v = out
+        except (TypeError, ValueError) as exc:
+            got = (f"a {type(out).__name__} of {len(out)}" if hasattr(out, "__len__")
+                   else f"{shown(out)} ({type(out).__name__})")
+            raise FlowError(f"{self!r} returned {got}; fn(x, y, t) must return a pair (u, v)") from exc
+        return u, v
+
+    def _component(self, name: str, value, shape) -> np.ndarray:
+        # one returned component as a float array of the points' shape
+        if np.iscomplexobj(value):
+            raise FlowError(f"{self!r} returned complex values for {name} (dtype "
+                            f"{np.asarray(value).dtype}); a current is real: return the real part "
+                            "if the imaginary one is round-off")
+        try:
+            a = np.asarray(value, dtype=float)
+        except (TypeError, ValueError) as exc:
+            raise FlowError(f"{self!r} returned {name} = {shown(value)}: need numbers") from exc
+        try:
+            return np.broadcast_to(a, shape)
+        except ValueError as exc:
+            raise FlowError(f"{self!r} returned {name} of shape {a.shape} for points of shape {shape}; "
+                            "fn(x, y, t) must return arrays that broadcast to the points' shape") from exc
 
     def max_speed(self, t0, t1):
         return self._max_speed

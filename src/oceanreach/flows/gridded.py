@@ -1,8 +1,8 @@
 """A flow given on a rectilinear grid by an :class:`xarray.Dataset` (an ocean forecast).
 
 Velocity is interpolated bilinearly in space and linearly in time between records. Land is NaN
-in ocean files; a NaN corner does not poison a sea point: the weights of the valid corners are
-renormalised, and only a point whose four corners are all land gets NaN.
+in ocean files, or given as a mask; a land corner does not poison a sea point: the weights of the
+sea corners are renormalised, and only a point whose four corners are all land gets NaN.
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ import numpy as np
 import xarray as xr
 from numba import njit
 
-from oceanreach.errors import FlowError, InvalidInput
+from oceanreach.errors import FlowError, InvalidInput, shown
 from oceanreach.flows.base import Flow, _components
 
 __all__ = ["GriddedFlow"]
@@ -229,6 +229,38 @@ class _Corners:
         return self._sea
 
 
+def _land_mask(ds, land, y: str, x: str) -> tuple[np.ndarray | None, str | None]:
+    """``GriddedFlow(land=...)`` as a bool array in the dataset's ``(y, x)`` order (True on
+    land) and the label an error names it by; ``(None, None)`` for None."""
+    if land is None:
+        return None, None
+    label = "<mask>"
+    if isinstance(land, str):
+        if land not in ds.variables:
+            raise InvalidInput(f"GriddedFlow land={land!r}: no such variable; the dataset has "
+                               f"{sorted(map(str, ds.data_vars))}")
+        land, label = ds[land], repr(land)
+    if isinstance(land, xr.DataArray):
+        if set(land.dims) != {y, x}:
+            raise InvalidInput(f"GriddedFlow land={label}: dimensions {tuple(map(str, land.dims))}; "
+                               f"need ({y!r}, {x!r}), True on land")
+        land = land.transpose(y, x).values
+    if not isinstance(land, np.ndarray | list | tuple):
+        raise InvalidInput(f"GriddedFlow land = {shown(land)}: need None, a variable name or "
+                           "an array of bool (y, x), True on land")
+    mask = np.asarray(land)
+    want = (ds.sizes[y], ds.sizes[x])
+    if mask.shape != want:
+        raise InvalidInput(f"GriddedFlow land: shape {mask.shape}; need (y, x) = {want}, True on land")
+    if mask.dtype != bool:
+        odd = ~np.isin(mask, (0, 1)) if np.issubdtype(mask.dtype, np.number) else np.ones(mask.shape, bool)
+        if odd.any():
+            raise InvalidInput(f"GriddedFlow land: values such as {shown(mask[odd].tolist()[0], 20)} "
+                               f"(dtype {mask.dtype}); need booleans (True on land)")
+        mask = mask != 0
+    return mask, label
+
+
 class GriddedFlow(Flow):
     """Velocity ``(u, v)`` on a rectilinear ``(time, y, x)`` grid, interpolated linearly.
 
@@ -238,12 +270,25 @@ class GriddedFlow(Flow):
         Holds the velocity components on dimensions ``(time, y, x)`` in any order, or on
         ``(y, x)`` for a steady flow. ``x`` and ``y`` need 1-D coordinates with at least two
         distinct values each; decreasing (or unsorted) coordinates, such as latitude stored
-        north to south, are sorted. Land is NaN: a node where u or v is NaN is land for both.
-        The data may be lazy (dask or an open netCDF file): only the records needed are
-        loaded, a few at a time.
+        north to south, are sorted. The data may be lazy (dask or an open netCDF file): only
+        the records needed are loaded, a few at a time.
     u, v, x, y, time : str
         Names of the two velocity variables and of the x, y and time dimensions. When the
         variables have no ``time`` dimension, or it holds a single record, the flow is steady.
+    land : None, str or array of bool (y, x), optional
+        Which nodes are land. None (the default): NaN marks land, as in ocean files; a node
+        where u or v is NaN is land for both, record by record. A variable of ``ds`` on
+        ``(y, x)``, or an array in the dataset's ``(y, x)`` order, True on land: the nodes
+        it marks are land whatever they hold (NaN, typically), and u and v must be finite at
+        every other node of every record, a NaN there being a gap in the sea. Either way
+        ``±inf`` is refused: it is neither a current nor a land mark.
+
+    Raises
+    ------
+    FlowError
+        At the first value that is not finite in the sea (±inf, or NaN at a sea node of
+        ``land``), naming the variable, the value, the node's (x, y) and the record's time:
+        when the flow is made for data in memory, when a record is loaded for lazy data.
 
     Attributes
     ----------
@@ -258,7 +303,7 @@ class GriddedFlow(Flow):
 
     samples_by_point = True  # (interpolation costs the same per point on a grid or off it)
 
-    def __init__(self, ds, *, u="u", v="v", x="x", y="y", time="time") -> None:
+    def __init__(self, ds, *, u="u", v="v", x="x", y="y", time="time", land=None) -> None:
         if not isinstance(ds, xr.Dataset):
             raise InvalidInput(f"GriddedFlow(ds={type(ds).__name__}): ds must be an xarray.Dataset")
         names = sorted(map(str, ds.data_vars))
@@ -308,13 +353,19 @@ class GriddedFlow(Flow):
         self._mask: np.ndarray | bool | None = None
         self._same_mask: dict[int, bool] = {}
         self._last_bound = None  # (t0 range, t1 range, bound) of the latest max_speed
+        # the land mask as given (the dataset's order) and on the sorted coordinates, or None
+        self._land_given, self._land_label = _land_mask(ds, land, y, x)
+        self._land = None if self._land_given is None else self._land_given[self._yi][:, self._xi]
+        if isinstance(self._u.data, np.ndarray) and isinstance(self._v.data, np.ndarray):
+            for k in range(max(self._tc.size, 1)):  # in memory: checked now, not at first use
+                self._sea(k, self._components(k))
 
     def scaled(self, factor: float) -> GriddedFlow:
         """The same flow with both components multiplied by ``factor`` (lazily when the data
         are): a current known to a relative accuracy, for sensitivity studies."""
         n = self._names
         ds = xr.Dataset({n["u"]: self._u * float(factor), n["v"]: self._v * float(factor)})
-        return GriddedFlow(ds, **n)
+        return GriddedFlow(ds, **n, land=self._land_given)
 
     @staticmethod
     def _coord(ds, name, what):
@@ -365,17 +416,8 @@ class GriddedFlow(Flow):
         if k in self._records:
             self._records.move_to_end(k)
             return self._records[k]
-        comps = []
-        for da in (self._u, self._v):
-            data = da.data
-            if isinstance(data, np.ndarray):  # in memory: index the array itself
-                a = data[int(self._ti[k])] if self._ti is not None else data
-            else:  # lazy (dask, an open file): load this record only
-                if self._ti is not None:
-                    da = da.isel({self._names["time"]: int(self._ti[k])})
-                a = da.values
-            comps.append(np.asarray(a, dtype=float)[self._yi][:, self._xi])
-        sea = np.isfinite(comps[0]) & np.isfinite(comps[1])
+        comps = self._components(k)
+        sea = self._sea(k, comps)
         land = not sea.all()
         rec = np.empty((3 if land else 2, *sea.shape))
         rec[0], rec[1] = comps
@@ -390,6 +432,57 @@ class GriddedFlow(Flow):
         while len(self._records) > 2 and len(self._records) * rec.nbytes > _CACHE_BYTES:
             self._records.popitem(last=False)
         return rec
+
+    def _components(self, k: int) -> list[np.ndarray]:
+        """Record ``k`` (in time order) as u and v, float arrays ``(ny, nx)`` on the sorted
+        coordinates (views of data in memory)."""
+        comps = []
+        for da in (self._u, self._v):
+            data = da.data
+            if isinstance(data, np.ndarray):  # in memory: index the array itself
+                a = data[int(self._ti[k])] if self._ti is not None else data
+            else:  # lazy (dask, an open file): load this record only
+                if self._ti is not None:
+                    da = da.isel({self._names["time"]: int(self._ti[k])})
+                a = da.values
+            comps.append(np.asarray(a, dtype=float)[self._yi][:, self._xi])
+        return comps
+
+    def _sea(self, k: int, comps: list[np.ndarray]) -> np.ndarray:
+        """The sea nodes of record ``k``: those off the land mask, or without one those where u
+        and v are not NaN. Raises :class:`FlowError` at the first value that is not finite
+        there."""
+        finite = np.isfinite(comps[0]) & np.isfinite(comps[1])
+        if finite.all():
+            return finite if self._land is None else ~self._land
+        for role, a in zip("uv", comps, strict=True):
+            bad = np.isinf(a) if self._land is None else ~np.isfinite(a) & ~self._land
+            if bad.any():
+                raise self._not_finite(k, role, a, bad)
+        return finite if self._land is None else ~self._land
+
+    def _not_finite(self, k: int, role: str, values: np.ndarray, bad: np.ndarray) -> FlowError:
+        j, i = np.unravel_index(int(np.argmax(bad)), bad.shape)
+        name = self._names[role]
+        var = repr(name) if name == role else f"{name!r} ({role})"
+        at = f"(x, y) = ({self._xc[i]:g}, {self._yc[j]:g}){self._when(k)}"
+        count = f"({int(bad.sum())} such node(s) in this record)"
+        if self._land is None:
+            return FlowError(f"GriddedFlow variable {var} is {values[j, i]} at {at} {count}; currents "
+                             "must be finite (land is NaN, or True in a mask passed as land=...)")
+        return FlowError(f"GriddedFlow variable {var} is {values[j, i]} at {at}, a sea node of "
+                         f"land={self._land_label} {count}; currents must be finite in the sea: fill "
+                         "the gap, or mark the node as land")
+
+    def _when(self, k: int) -> str:
+        # the time of record k, as a message says it
+        if self._tc.size == 0:
+            return " of the steady field"
+        t = float(self._tc[k])
+        if self.time_origin is None:
+            return f", t = {t:g}"
+        date = (self.time_origin + np.timedelta64(round(t * 1e3), "ms")).astype("datetime64[s]")
+        return f", t = {t:g} ({date})"
 
     def _bracket(self, t: float) -> list[tuple[int, float]]:
         """Records and weights whose linear combination gives the flow at time ``t``."""

@@ -12,12 +12,13 @@ from collections.abc import Callable, Sequence
 import numba as nb
 import numpy as np
 
-from oceanreach.errors import InvalidInput, UnreachableGoal
+from oceanreach.errors import FlowError, InvalidInput, UnreachableGoal
 from oceanreach.flows.base import Flow
 from oceanreach.grid import Grid
 from oceanreach.levelset import band as _band
 from oceanreach.levelset import kernels as K
 from oceanreach.levelset.history import History
+from oceanreach.levelset.inputs import check_speed_and_times
 from oceanreach.levelset.obstacles import ObstacleCells, carve
 from oceanreach.levelset.result import ReachResult
 from oceanreach.levelset.sampling import FlowSampler
@@ -72,16 +73,6 @@ def _obstacle_list(obstacles) -> list:
         raise InvalidInput(f"obstacles = {obstacles!r}: need a list of Obstacle") from None
 
 
-def _check_speed(speed) -> float:
-    try:
-        F = float(speed)
-    except (TypeError, ValueError):
-        raise InvalidInput(f"speed = {speed!r}: need a positive number") from None
-    if not (np.isfinite(F) and F > 0.0):
-        raise InvalidInput(f"speed = {speed!r}: the vehicle speed must be a finite number > 0")
-    return F
-
-
 def _start_radius(grid: Grid, settings: Settings) -> float:
     """Size of the start front: ``start_radius`` cells, and at least ``start_fraction`` of the
     domain's smaller side, so that it does not shrink with the grid."""
@@ -128,18 +119,13 @@ def reach(
     """
     check_flow_and_grid(flow, grid)
     settings = resolve_settings(settings)
-    F = _check_speed(speed)
+    F, t0 = check_speed_and_times(grid, speed, t0, t_max)
     start = grid.check_point("start", start)
     goals = [grid.check_point(f"goals[{k}]", g) for k, g in enumerate(goals)]
-    try:
-        t0 = float(t0)
-    except (TypeError, ValueError):
-        raise InvalidInput(f"t0 = {t0!r}: need a number") from None
-    if not np.isfinite(t0):
-        raise InvalidInput(f"t0 = {t0!r}: the release time must be finite")
     if not goals and t_max is None:
         raise InvalidInput("reach() without goals needs t_max (the time to evolve the front to)")
     diag = float(np.hypot(grid.x[1] - grid.x[0], grid.y[1] - grid.y[0]))
+    given = t_max is not None
     if t_max is None:
         t_max = t0 + 20.0 * diag / F
         span_end = flow.time_span()[1]
@@ -147,6 +133,10 @@ def reach(
             if hasattr(ob, "time_span"):
                 span_end = min(span_end, ob.time_span()[1])
         if np.isfinite(span_end):
+            if not span_end > t0:
+                raise FlowError(f"t0 = {t0:g}: the release is at or after the end of the flow's "
+                                f"data (t = {span_end:g}); release earlier, or give currents that "
+                                "last longer")
             t_max = min(t_max, span_end)
     try:
         t_max = float(t_max)
@@ -348,10 +338,16 @@ def reach(
                                   f"on this grid, and no t_max can reach it{note}",
                                   result=result, goals=missing, enclosed=enclosed, passage=passage)
         pts = ", ".join(f"goals[{k}] = ({goals[k][0]:g}, {goals[k][1]:g})" for k in missing)
-        why = "the front stopped (enclosed by the current or by obstacles)" \
-            if stop_reason == "front stopped" else f"goal not reachable by t_max = {t_max:g}"
-        raise UnreachableGoal(f"{pts}: {why}; a later t_max or a faster vehicle may reach it",
-                              result=result, goals=missing)
+        if stop_reason == "front stopped":
+            raise UnreachableGoal(
+                f"{pts}: enclosed: the front filled all the water it can reach (closed off by land, "
+                "obstacles or the current) and stopped, so no t_max can reach it",
+                result=result, goals=missing, stopped=True)
+        limit = f"t_max = {t_max:g}" if given else (
+            f"t_max = {t_max:g} (the default: the end of the flow's data, or 20 times the domain's "
+            "diagonal at the vehicle's speed)")
+        raise UnreachableGoal(f"{pts}: not reached by {limit}; a later t_max or a faster vehicle "
+                              "may reach it", result=result, goals=missing)
     return result
 
 

@@ -19,8 +19,10 @@ def simulate(route: Route, flow: Flow, *, rtol: float = 1e-9) -> tuple[np.ndarra
     (and its speed schedule, when it has one).
 
     Uses an adaptive 8th-order Dormand–Prince integrator (DOP853). Returns ``(t, xy)`` at the
-    route's times.
+    route's times (a route of one point, start = goal, is that point).
     """
+    if route.t.size == 1:
+        return route.t.copy(), np.asarray(route.xy, dtype=float).copy()
     scale = max(float(np.ptp(route.xy[:, 0])), float(np.ptp(route.xy[:, 1])), 1e-12)
     # a speed schedule changes the right-hand side by jumps: the integrator restarts at each
     # change of speed
