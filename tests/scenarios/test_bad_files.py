@@ -57,7 +57,7 @@ CASES = [
     ("flow without kind", GOOD.replace("kind: kinematic-double-gyre, ", ""),
      "flow: missing 'kind'; one of uniform, kinematic-double-gyre, ocean-model, file"),
     ("flow parameter of the wrong type", GOOD.replace("A: 0.1", "A: [1, 2]"),
-     "flow.A: must be a valid number"),
+     "flow.A: need a number"),
     ("too few cells", GOOD.replace("cells: [41, 21]", "cells: [41, 2]"),
      "domain.cells[1] = 2: must be greater than or equal to 4"),
     ("reversed domain", GOOD.replace("x: [0.0, 2.0]", "x: [2.0, 0.0]"), "x = [2, 0]: need low < high"),

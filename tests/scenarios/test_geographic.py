@@ -269,6 +269,43 @@ def test_an_opendap_url_that_cannot_be_reached_is_one_line(forecast, capsys):
     assert "cannot open it as OPeNDAP" in err and err.count("\n") == 1
 
 
+def test_a_gap_in_the_currents_is_named_not_filled(forecast, capsys):
+    with xr.open_dataset(forecast / "whole.nc") as ds:
+        gap = ds.load()
+    name = next(n for n in gap.data_vars if "eastward" in gap[n].attrs.get("standard_name", ""))
+    gap[name][{"time": 2, "latitude": 5, "longitude": 8}] = np.nan  # at sea, in one record only
+    gap.to_netcdf(forecast / "gap.nc")
+    assert _mission("gap.nc", forecast, "gap") == 2
+    err = capsys.readouterr().err
+    assert f"variable {name!r} is NaN at time 2024-03-03" in err and "but has values there at other" in err
+    assert err.count("\n") == 1
+
+
+@pytest.mark.parametrize(("make", "message"), [
+    (lambda p: p.mkdir(), "flow.bottom = 'bottom': not a NetCDF file"),
+    (lambda p: xr.Dataset({"a": ("x", [1.0]), "b": ("x", [2.0])}).to_netcdf(p),
+     "flow.bottom = 'bottom': need a variable deptho (the sea-floor depth, m), or a file of one "
+     "variable; it holds a, b"),
+])
+def test_a_bad_bottom_file_names_the_key(forecast, make, message, capsys):
+    import yaml
+
+    make(forecast / "bottom")
+    path = forecast / "bottom-mission.yaml"
+    mission = {"name": "bottom", "units": "SI", "start_date": "2024-03-01T12:00:00Z",
+               "domain": {"lon": [123.0, 126.0], "lat": [8.5, 10.5], "resolution": "10 km"},
+               "flow": {"kind": "currents", "path": "whole.nc", "bottom": "bottom"},
+               "vehicles": [{"name": "g", "start": "9°05'N 123°40'E", "goal": "9°30'N 125°10'E",
+                             "speed": "25 cm/s"}], "outputs": {"figure": False}}
+    path.write_text(yaml.safe_dump(mission), encoding="utf-8")
+    assert main(["check", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1, err
+    import shutil
+
+    shutil.rmtree(forecast / "bottom") if (forecast / "bottom").is_dir() else (forecast / "bottom").unlink()
+
+
 def test_a_glob_that_matches_nothing(forecast, capsys):
     assert _mission("nothing-*.nc", forecast, "none") == 2
     assert "flow.path = 'nothing-*.nc': no file matches" in capsys.readouterr().err

@@ -44,18 +44,22 @@ def _parser() -> argparse.ArgumentParser:
                         help="what to report on stderr (default INFO; WARNING with --quiet)")
     common.add_argument("--threads", type=int, default=None, metavar="N",
                         help="threads for the numerical kernels (default: NUMBA_NUM_THREADS, or all cores)")
+    limits = argparse.ArgumentParser(add_help=False)
+    limits.add_argument("--max-memory", type=float, default=None, metavar="GB",
+                        help="memory a run may take (default: planning.max_memory, else 80%% of "
+                             "this machine's); larger runs are refused before they start")
     sub = parser.add_subparsers(dest="command")
     sub.add_parser("list", help="list the registered scenarios")
     sub.add_parser("warmup", parents=[common],
                    help="compile the numerical kernels (cached: the first run then does not pay for it)")
     show = sub.add_parser("show", help="print a registered scenario as a scenario file (YAML)")
     show.add_argument("name")
-    chk = sub.add_parser("check", parents=[common],
+    chk = sub.add_parser("check", parents=[common, limits],
                          help="validate a scenario (name or file) without running it")
     chk.add_argument("scenario")
     chk.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
 
-    run = sub.add_parser("run", parents=[common], help="run a registered scenario or a scenario file",
+    run = sub.add_parser("run", parents=[common, limits], help="run a registered scenario or a scenario file",
                          epilog=EPILOG, formatter_class=fmt)
     run.add_argument("scenario", help="a registered name (see `oceanreach list`) or a .yaml file")
     run.add_argument("--out", default=None, help="output folder (default runs/NAME)")
@@ -64,7 +68,7 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--force", action="store_true", help="replace an earlier result in --out")
     run.add_argument("--quiet", action="store_true", help="print nothing on success")
 
-    plan = sub.add_parser("plan", parents=[common], epilog=EPILOG, formatter_class=fmt,
+    plan = sub.add_parser("plan", parents=[common, limits], epilog=EPILOG, formatter_class=fmt,
                           help="one route from the shell (flow, start, goal, speed)")
     plan.add_argument("--flow", required=True,
                       help="kinematic-double-gyre, uniform, ocean-model:CONFIG, or a NetCDF file path")
@@ -207,14 +211,14 @@ def _dispatch(parser, args) -> int:
         sys.stdout.write(scenarios.text(args.name))
         return 0
     if args.command == "check":
-        spec, _, base = scenarios.load(args.scenario, args.set)
+        spec, _, base = scenarios.load(args.scenario, args.set + _memory(args))
         _print_download_box(spec)
         problem = scenarios.build(spec, base=base)
         print(f"{args.scenario}: valid; {len(spec.vehicles)} vehicles, {len(spec.formations)} formations, "
               f"{len(spec.obstacles)} obstacles on {problem.grid.nx} x {problem.grid.ny} cells")
         return 0
     if args.command == "run":
-        spec, doc, base = scenarios.load(args.scenario, args.set)
+        spec, doc, base = scenarios.load(args.scenario, args.set + _memory(args))
         out = Path(args.out or f"runs/{spec.name}")
         return _run(spec, doc, base, out, args.force, args.quiet)
     if args.command == "plan":
@@ -226,6 +230,11 @@ def _dispatch(parser, args) -> int:
         print("wrote " + ", ".join(str(p) for p in paths) if paths else "no figures to draw")
         return 0
     raise AssertionError(args.command)
+
+
+def _memory(args) -> list[str]:
+    """``--max-memory GB`` as the override it stands for."""
+    return [] if args.max_memory is None else [f"planning.max_memory={args.max_memory!r}"]
 
 
 def _run(spec, doc, base, out: Path, force: bool, quiet: bool, *, echo: bool = True) -> int:
@@ -284,20 +293,26 @@ def _print_summary(summary: dict) -> None:
         print(f"  not reached: {', '.join(summary['unreached'])}")
 
 
-def _pair(text: str, option: str, n: int = 2) -> list:
-    import yaml
+def _value(text: str, option: str):
+    """An option's value read as YAML (``0.3``, ``25 cm/s``, ``[1, 2]``), else as it is."""
+    from oceanreach.scenarios.reading import NotYaml, read_yaml
 
+    try:
+        return read_yaml(text, option)
+    except NotYaml:
+        return text
+
+
+def _pair(text: str, option: str, n: int = 2) -> list:
     parts = [p.strip() for p in str(text).split(",")]
     if len(parts) != n or not all(parts):
         from oceanreach.errors import InvalidInput
 
         raise InvalidInput(f"{option} {text!r}: need {n} comma-separated values")
-    return [yaml.safe_load(p) for p in parts]
+    return [_value(p, option) for p in parts]
 
 
 def _plan(args) -> int:
-    import yaml
-
     from oceanreach import scenarios
     from oceanreach.scenarios.schema import validate
 
@@ -321,7 +336,7 @@ def _plan(args) -> int:
             raise InvalidInput(f"--flow-set {item!r}: write key=value")
         target = flow["parameters"] if flow["kind"] == "ocean-model" and key not in ("t_end", "save_every") \
             else flow
-        target[key.strip()] = yaml.safe_load(raw)
+        target[key.strip()] = _value(raw, f"--flow-set {key.strip()}")
     doc: dict = {"name": "plan", "description": "a one-off route from `oceanreach plan`", "flow": flow}
     if args.domain is not None:
         x0, x1, y0, y1 = _pair(args.domain, "--domain", 4)
@@ -335,9 +350,11 @@ def _plan(args) -> int:
         doc["domain"] = {"x": [0.0, 2.0], "y": [0.0, 1.0],
                          "cells": _pair(args.cells, "--cells") if args.cells else [201, 101]}
     doc["vehicles"] = [{"name": "vehicle", "start": _pair(args.start, "--start"),
-                        "goal": _pair(args.goal, "--goal"), "speed": yaml.safe_load(args.speed),
-                        "release": yaml.safe_load(args.release)}]
+                        "goal": _pair(args.goal, "--goal"), "speed": _value(args.speed, "--speed"),
+                        "release": _value(args.release, "--release")}]
     doc["planning"] = {"preset": args.preset}
+    if args.max_memory is not None:
+        doc["planning"]["max_memory"] = args.max_memory
     if args.out is None:
         doc["outputs"] = {"figure": False, "netcdf": False}
     spec = validate(doc, source="plan")

@@ -19,7 +19,7 @@ import numpy as np
 import xarray as xr
 from scipy import ndimage
 
-from oceanreach.errors import InvalidInput
+from oceanreach.errors import InvalidInput, brief, shown
 
 __all__ = ["MAX_SPEED", "open_currents", "regrid"]
 
@@ -213,8 +213,9 @@ def _open(path, chunks):
         try:
             return xr.open_dataset(path, chunks=chunks), path
         except (OSError, ValueError, TypeError, ImportError) as exc:
-            raise InvalidInput(f"open_currents(path={path!r}): cannot open it as OPeNDAP (is the "
-                               f"server reachable from here? offline, download the file): {exc}") from None
+            raise InvalidInput(f"open_currents(path={shown(path)}): cannot open it as OPeNDAP (is the "
+                               f"server reachable from here? offline, download the file): "
+                               f"{brief(exc)}") from None
     if isinstance(path, list | tuple):
         return _open_many([Path(p) for p in path], chunks)
     if not isinstance(path, str | os.PathLike):
@@ -229,8 +230,8 @@ def _open(path, chunks):
         return xr.open_dataset(p, chunks=chunks, engine="zarr" if p.is_dir() else None), str(p)
     except (OSError, ValueError, TypeError, ImportError) as exc:
         raise InvalidInput(
-            f"open_currents(path={str(p)!r}): cannot read it as NetCDF or Zarr "
-            f"(a Zarr folder needs the zarr package: pip install oceanreach[zarr]): {exc}"
+            f"open_currents(path={shown(str(p))}): cannot read it as NetCDF or Zarr "
+            f"(a Zarr folder needs the zarr package: pip install oceanreach[zarr]): {brief(exc)}"
         ) from exc
 
 
@@ -683,3 +684,4 @@ def _fill_and_interpolate(u, v, *, axes, land, sampling):
     if land is not None:
         out[:, :, land] = np.nan
     return out[0].reshape(*lead, *fx.shape), out[1].reshape(*lead, *fx.shape)
+

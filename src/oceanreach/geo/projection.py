@@ -312,7 +312,7 @@ class GeoRegion:
         lat = np.clip(lat, -89.999, 89.999)
         return float(np.max(self.projection.scale_factor(lon, lat)) - 1.0)
 
-    def grid(self, land=None) -> Grid:
+    def grid(self, land=None, *, max_cells: int | None = None) -> Grid:
         """The planning grid over the region.
 
         Parameters
@@ -321,6 +321,8 @@ class GeoRegion:
             Land mask at the cell centres, or a :class:`~oceanreach.geo.Coastline`, whose
             polygons (in this region's projection) become the grid's coast: the front sees the
             coast itself, islets and sandbars thinner than a cell included.
+        max_cells : int, optional
+            The most cells the grid may have (:class:`~oceanreach.grid.Grid`'s default when None).
 
         Returns
         -------
@@ -329,7 +331,8 @@ class GeoRegion:
         """
         x0, x1, y0, y1 = self.extent
         shape = (round((x1 - x0) / self.resolution), round((y1 - y0) / self.resolution))
-        grid = Grid(x=(x0, x1), y=(y0, y1), shape=shape)
+        grid = Grid(x=(x0, x1), y=(y0, y1), shape=shape,
+                    **({} if max_cells is None else {"max_cells": max_cells}))
         if land is None:
             return grid
         if hasattr(land, "projected"):

@@ -22,7 +22,10 @@ import numpy as np
 
 from oceanreach.levelset.kernels import GHOST, LAND_THRESHOLD
 
-__all__ = ["History"]
+__all__ = ["BUDGET", "History"]
+
+#: bytes the kept level sets of a solve take at most (beyond them every other step is dropped)
+BUDGET = 1.0e9
 
 _jit = nb.njit(cache=True, nogil=True)
 
@@ -81,7 +84,7 @@ class History:
     full snapshot, else (``spans`` None, ``full`` True, or a new band) the whole field.
     """
 
-    def __init__(self, shape: tuple[int, int], budget: float = 1.0e9) -> None:
+    def __init__(self, shape: tuple[int, int], budget: float = BUDGET) -> None:
         self.shape = shape
         self.budget = float(budget)
         self.times: list[float] = []

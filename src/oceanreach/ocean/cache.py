@@ -28,7 +28,7 @@ import xarray as xr
 from oceanreach.errors import InvalidInput
 from oceanreach.ocean.output import read_netcdf, write_netcdf
 
-__all__ = ["cache_key", "cached_run", "default_cache_dir"]
+__all__ = ["RunTooLarge", "cache_key", "cached_run", "default_cache_dir"]
 
 ENV_VAR = "OCEANREACH_CACHE"
 
@@ -110,7 +110,8 @@ def _load(path: Path, key: str) -> xr.Dataset | None:
 
 
 def cached_run(model_factory: Callable, params: Mapping, t_end: float, save_every: float | None,
-               cache_dir: str | os.PathLike | None = None, progress=None) -> xr.Dataset:
+               cache_dir: str | os.PathLike | None = None, progress=None, *,
+               max_steps: int | None = None, max_bytes: float | None = None) -> xr.Dataset:
     """``model_factory(**params).run(t_end, save_every)``, computed once and then read from disk.
 
     Parameters
@@ -128,6 +129,9 @@ def cached_run(model_factory: Callable, params: Mapping, t_end: float, save_ever
         Folder of the cache files; default :func:`default_cache_dir`.
     progress : callable(k, n), optional
         Passed to the model's ``run`` when the run is computed (not when read back).
+    max_steps, max_bytes : optional
+        Refuse (:class:`~oceanreach.errors.InvalidInput`, before any step) a run that is not
+        cached and would take more time steps, or keep snapshots of more bytes, than these.
 
     Returns
     -------
@@ -147,6 +151,7 @@ def cached_run(model_factory: Callable, params: Mapping, t_end: float, save_ever
     if ds is not None:
         return ds
     model = model_factory(**params)
+    _check_work(model, t_end, save_every, max_steps, max_bytes)
     ds = model.run(t_end, save_every) if progress is None else model.run(t_end, save_every, progress=progress)
     ds.attrs.update(cache_key=key, cache_params=json.dumps(
         {"config": _config_name(model_factory), "params": _canonical(dict(params), ""),
@@ -154,3 +159,23 @@ def cached_run(model_factory: Callable, params: Mapping, t_end: float, save_ever
         sort_keys=True))
     write_netcdf(ds, path)
     return read_netcdf(path)
+
+
+class RunTooLarge(InvalidInput):
+    """A model run that would take more steps or memory than allowed (nothing was run)."""
+
+
+def _check_work(model, t_end, save_every, max_steps, max_bytes) -> None:
+    if save_every is not None and save_every < 0.5 * model.dt:
+        raise RunTooLarge(f"save_every = {save_every:g}: shorter than the model's time step dt = "
+                           f"{model.dt:g} (snapshots are taken at steps)")
+    steps, snapshots, size = model.work(t_end, save_every)
+    if max_steps is not None and steps > max_steps:
+        raise RunTooLarge(f"t_end = {t_end:g}: {steps:.3g} time steps of dt = {model.dt:.3g} on "
+                           f"{model.grid.nx} x {model.grid.ny} cells, more than max_steps = "
+                           f"{max_steps:.3g}; a shorter run (or a larger max_steps)")
+    if max_bytes is not None and size > max_bytes:
+        raise RunTooLarge(f"save_every = {save_every:g}: {snapshots:.3g} snapshots of "
+                           f"{model.grid.nx} x {model.grid.ny} cells take {size / 2**30:.3g} GiB, more "
+                           f"than the {max_bytes / 2**30:.3g} GiB allowed; save less often (or allow "
+                           "more memory)")

@@ -8,15 +8,16 @@ from oceanreach.errors import InvalidInput
 from oceanreach.grid import Grid
 from oceanreach.ocean.boundaries import Boundaries, Boundary
 from oceanreach.ocean.model import OceanModel
-from oceanreach.ocean.parameters import Numerics, Physics
+from oceanreach.ocean.parameters import MAX_N, Numerics, Physics
 from oceanreach.ocean.strait import strait
 
 __all__ = ["cavity", "channel", "double_gyre", "strait"]  # strait: its own module, strait.py
 
 
 def _check_n(name: str, n) -> int:
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 4:
-        raise InvalidInput(f"{name} n = {n!r}: must be an integer >= 4 (cells per unit length)")
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or not 4 <= n <= MAX_N:
+        raise InvalidInput(f"{name} n = {str(n)[:20]}: must be an integer from 4 to {MAX_N} (cells "
+                           "per unit length)")
     return int(n)
 
 

@@ -133,6 +133,14 @@ class OceanModel:
                    nondimensional="true")
         return out
 
+    def work(self, t_end: float, save_every: float | None = None) -> tuple[int, int, float]:
+        """What :meth:`run` to ``t_end`` would do: ``(steps, snapshots, bytes)``, the bytes
+        those snapshots of ``u``, ``v``, ``p`` take in memory (float64)."""
+        steps = max(0, math.ceil((t_end - self.state.t) / self.dt - 1e-9))
+        every = steps if save_every is None else max(1, round(save_every / self.dt))
+        snapshots = 1 + (steps // max(every, 1) + (steps % max(every, 1) != 0) if steps else 0)
+        return steps, snapshots, 3.0 * 8.0 * snapshots * self.grid.nx * self.grid.ny
+
     def run(self, t_end: float, save_every: float | None = None, *, progress=None) -> xr.Dataset:
         """Advance the model to ``t_end`` and return the saved snapshots; ``progress(k, n)``,
         if given, is called about a hundred times over the ``n`` steps.

@@ -13,7 +13,13 @@ import numpy as np
 
 from oceanreach.errors import InvalidInput
 
-__all__ = ["Numerics", "Physics"]
+__all__ = ["MAX_CELLS", "MAX_N", "Numerics", "Physics"]
+
+#: the most cells per unit length of the embedded configurations (the paper's runs use 60–64)
+MAX_N = 1024
+#: the most cells of an embedded configuration's grid (the strait at n = 1024 is 11,264 x 1,024
+#: cells; one float64 field of 20 million cells is 160 MB, and a step works on about twenty)
+MAX_CELLS = 20_000_000
 
 
 def _finite(owner: str, name: str, value, *, positive: bool = False) -> None:

@@ -52,7 +52,7 @@ from oceanreach.errors import InvalidInput
 from oceanreach.grid import Grid
 from oceanreach.ocean.boundaries import Boundaries, Boundary
 from oceanreach.ocean.model import OceanModel
-from oceanreach.ocean.parameters import Numerics, Physics
+from oceanreach.ocean.parameters import MAX_CELLS, MAX_N, Numerics, Physics
 
 __all__ = ["StraitModel", "StraitSetup", "flux_through", "reattachment_lengths", "strait", "strait_grid"]
 
@@ -105,8 +105,9 @@ class StraitSetup:
 
     def __post_init__(self) -> None:
         n = self.n
-        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 6:
-            raise InvalidInput(f"strait n = {n!r}: must be an integer >= 6 (cells per unit length)")
+        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or not 6 <= n <= MAX_N:
+            raise InvalidInput(f"strait n = {str(n)[:20]}: must be an integer from 6 to {MAX_N} "
+                               "(cells per unit length)")
         for name in ("re", "dt", "t_end", "length", "conduit_length", "conduit_width", "inflow"):
             _number(name, getattr(self, name), positive=True)
         _number("perturbation", self.perturbation, positive=False)
@@ -126,6 +127,9 @@ class StraitSetup:
             if abs(cells - round(cells)) > 1e-9 or round(cells) < 2:
                 raise InvalidInput(f"strait {name} = {getattr(self, name)!r}: must be a whole number "
                                    f"(>= 2) of cells 1/n = 1/{n} (got {cells:g} cells)")
+        if self.length * n * n > MAX_CELLS:
+            raise InvalidInput(f"strait length = {self.length:g} with n = {n}: {self.length * n * n:.3g} "
+                               f"cells, more than the model's {MAX_CELLS:.3g}")
         band = (1.0 - self.conduit_width) / 2 * n  # land rows below the conduit
         if abs(band - round(band)) > 1e-9:
             raise InvalidInput(f"strait conduit_width = {self.conduit_width!r} with n = {n}: the "

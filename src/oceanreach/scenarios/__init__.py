@@ -10,7 +10,8 @@ Registered scenarios are the files in ``oceanreach/scenarios/files`` (:func:`nam
 
 from oceanreach.scenarios.build import Problem, build
 from oceanreach.scenarios.catalogue import apply_overrides, load, load_file, names, text
-from oceanreach.scenarios.run import OutputExists, run
+from oceanreach.scenarios.folders import OutputExists
+from oceanreach.scenarios.run import run
 from oceanreach.scenarios.schema import ScenarioError, Spec, validate
 
 __all__ = ["OutputExists", "Problem", "ScenarioError", "Spec", "apply_overrides", "build", "load",

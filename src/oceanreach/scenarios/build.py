@@ -15,12 +15,14 @@ from pathlib import Path
 
 import numpy as np
 
-from oceanreach.errors import InvalidInput
+from oceanreach.errors import InvalidInput, brief
+from oceanreach.errors import shown as _echo
 from oceanreach.flows.analytic import KinematicDoubleGyre, Uniform
 from oceanreach.grid import Grid
 from oceanreach.obstacles import Circle, Ellipse, Obstacle, Polygon
 from oceanreach.obstacles.motions import ConstantVelocity, Fixed, Patrol, Timetable
 from oceanreach.scenarios import schema as S
+from oceanreach.scenarios.limits import check_memory, check_steps, memory_limit
 from oceanreach.scenarios.schema import ScenarioError
 
 __all__ = ["Problem", "build", "obstacles"]
@@ -64,6 +66,8 @@ def build(spec: S.Spec, *, base: Path | None = None, progress=None) -> Problem:
     see :class:`oceanreach.scenarios.run.Quiet`). Geographic scenarios are projected to metres
     here, once."""
     geo, given = None, spec
+    if spec.domain is not None:
+        check_memory(spec, math.prod(spec.domain.shape), "domain")
     if spec.domain is not None and spec.domain.geographic:
         geo, grid = _geo(spec, progress)
         spec = _projected(spec, geo)
@@ -74,11 +78,35 @@ def build(spec: S.Spec, *, base: Path | None = None, progress=None) -> Problem:
     obs = obstacles(spec)
     for where, p, shown in _points(spec, given):
         _check_point(grid, p, where, shown)
+    _check_releases(spec, flow, geo)
     groups: dict = {}
     for k, v in enumerate(spec.vehicles):
         groups.setdefault((v.start, v.speed, v.release), []).append(k)
-    return Problem(spec=spec, grid=grid, flow=flow, obstacles=obs, groups=list(groups.values()),
-                   dataset=ds, geo=geo)
+    problem = Problem(spec=spec, grid=grid, flow=flow, obstacles=obs, groups=list(groups.values()),
+                      dataset=ds, geo=geo)
+    check_steps(problem)
+    return problem
+
+
+def _check_releases(spec: S.Spec, flow, geo) -> None:
+    """Every release inside the times the flow is defined at (before its end)."""
+    first, last = flow.time_span()
+    legs = [(f"vehicles[{k}].release", v) for k, v in enumerate(spec.vehicles)]
+    legs += [(f"formations[{k}].leader.release", f.leader) for k, f in enumerate(spec.formations)]
+    for where, v in legs:
+        if first <= v.release < last:
+            continue
+        when = "before the start" if v.release < first else "at or after the end"
+        if geo is not None:
+            def day(t):
+                return f"{geo.date(t)}Z" if np.isfinite(t) else "any time"
+
+            span = f"{day(first)} to {day(last)}"
+            shown = f"{v.release / 86400.0:g} days ({day(v.release)})"
+        else:
+            span, shown = f"t = {first:g} to {last:g}", f"{v.release:g}"
+        raise ScenarioError(f"{where} = {shown}: {when} of the currents ({span}); release within "
+                            "them, or give currents that cover the mission")
 
 
 # ---- geographic scenarios -----------------------------------------------------------------
@@ -102,7 +130,7 @@ def _geo(spec: S.Spec, progress):
             raise ScenarioError(f"domain.coastline = {d.coastline!r}: {exc}") from None
     # the planning grid's land: the coastline's polygons themselves (the grid knows which faces
     # between cell centres they close)
-    grid = region.grid(land=coast) if coast is not None else region.grid()
+    grid = region.grid(land=coast, max_cells=spec.planning.max_cells)
     start = np.datetime64(spec.start_date.replace(tzinfo=None) if spec.start_date.tzinfo is None
                           else spec.start_date.astimezone(_UTC).replace(tzinfo=None), "ms")
     return Geo(region=region, projection=region.projection, coastline=coast, start_date=start), grid
@@ -193,11 +221,7 @@ def _currents(spec, f: S.CurrentsFlow, geo: Geo, grid: Grid, base: Path, progres
     from oceanreach.geo.currents import open_currents, regrid
 
     path = _sources(base, f.path)
-    bottom = None
-    if f.bottom is not None:
-        with xr.open_dataset(_existing(base, f.bottom, "flow.bottom")) as bds:
-            name = "deptho" if "deptho" in bds else next(iter(bds.data_vars))
-            bottom = bds[name].load()
+    bottom = None if f.bottom is None else _bottom(base, f.bottom)
     west, south, east, north = geo.region.domain_bounds
     t_last = spec.planning.t_max
     window = (geo.start_date, geo.date(t_last)) if t_last is not None else None
@@ -211,7 +235,7 @@ def _currents(spec, f: S.CurrentsFlow, geo: Geo, grid: Grid, base: Path, progres
         lon, lat = geo.region.cell_lonlat(grid)
         on = regrid(ds, lon, lat, land=grid.land).compute()
     except InvalidInput as exc:
-        raise ScenarioError(f"flow ({f.path}): {exc}") from None
+        raise ScenarioError(f"flow.path = {_echo(f.path)}: {exc}") from None
     if "time" not in on.dims:  # a steady field: one record, valid at every time
         on = on.expand_dims(time=[geo.start_date])
     t = (on["time"].values - geo.start_date).astype("timedelta64[ms]").astype(float) / 1e3
@@ -226,7 +250,7 @@ def _currents(spec, f: S.CurrentsFlow, geo: Geo, grid: Grid, base: Path, progres
     try:
         return GriddedFlow(_padded(out, out["u"].values, out["v"].values)), out
     except InvalidInput as exc:
-        raise ScenarioError(f"flow ({f.path}): {exc}") from None
+        raise ScenarioError(f"flow.path = {_echo(f.path)}: {exc}") from None
 
 
 def _geo_ocean(spec, f: S.OceanModelFlow, geo: Geo, grid: Grid, progress):
@@ -298,6 +322,7 @@ def _flow(spec: S.Spec, base: Path, progress):
         return KinematicDoubleGyre(A=f.A, eps=f.eps, omega=f.omega), None
     if isinstance(f, S.OceanModelFlow):
         from oceanreach.ocean import cached_run, to_flow
+        from oceanreach.ocean.cache import RunTooLarge
 
         factory = ocean_config(f.config)
         _check_parameters(factory, f.config, f.parameters)
@@ -307,7 +332,9 @@ def _flow(spec: S.Spec, base: Path, progress):
                                   "(cached after the first run)")
         try:
             ds = cached_run(factory, dict(f.parameters), t_end=f.t_end, save_every=f.save_every,
-                            progress=tick)
+                            progress=tick, max_steps=f.max_steps, max_bytes=memory_limit(spec))
+        except RunTooLarge as exc:
+            raise ScenarioError(f"flow.{exc}") from None
         except InvalidInput as exc:
             raise ScenarioError(f"flow.parameters: {exc}") from None
         return to_flow(ds), ds
@@ -320,14 +347,46 @@ def _flow(spec: S.Spec, base: Path, progress):
         try:
             ds = xr.open_zarr(path) if path.is_dir() else xr.open_dataset(path)
             ds = ds.load()
-        except (OSError, ValueError) as exc:
-            raise ScenarioError(f"flow.path = {f.path!r}: not a NetCDF/Zarr file ({exc})") from None
+        except (OSError, ValueError, TypeError, KeyError, ImportError) as exc:
+            what = "a folder, and not a Zarr store" if path.is_dir() else "not a NetCDF file"
+            raise ScenarioError(f"flow.path = {_echo(f.path)}: {what} ({brief(exc)})") from None
         try:
-            flow = GriddedFlow(ds, u=f.u, v=f.v, x=f.x, y=f.y, time=f.time)
+            flow = GriddedFlow(ds, u=f.u, v=f.v, x=f.x, y=f.y, time=f.time, land=_file_land(ds, f))
         except InvalidInput as exc:
             raise ScenarioError(f"flow: {exc}") from None
         return flow, ds
     raise AssertionError(f.kind)
+
+
+def _bottom(base: Path, value: str):
+    """The sea-floor depth in the file ``flow.bottom`` names (``deptho``, or its one variable)."""
+    import xarray as xr
+
+    path = _existing(base, value, "flow.bottom")
+    try:
+        with xr.open_dataset(path) as bds:
+            names = ["deptho"] if "deptho" in bds else list(bds.data_vars)
+            if len(names) != 1:
+                raise ScenarioError(f"flow.bottom = {_echo(value)}: need a variable deptho (the "
+                                    f"sea-floor depth, m), or a file of one variable; it holds "
+                                    f"{', '.join(names) or 'none'}")
+            return bds[names[0]].load()
+    except (OSError, ValueError, TypeError, ImportError) as exc:
+        if isinstance(exc, ScenarioError):
+            raise
+        raise ScenarioError(f"flow.bottom = {_echo(value)}: not a NetCDF file ({brief(exc)})") from None
+
+
+def _file_land(ds, f: S.FileFlow):
+    """The land of a current file: where its first record has no current (u or v NaN); a NaN
+    later, off that land, is then a gap in the data (an error), not land."""
+    first = {}
+    for name in (f.u, f.v):
+        if name not in ds or not {f.x, f.y} <= set(ds[name].dims):
+            return None  # GriddedFlow names what is missing
+        da = ds[name]
+        first[name] = da.isel({d: 0 for d in da.dims if d not in (f.x, f.y)}).transpose(f.y, f.x)
+    return ~(np.isfinite(first[f.u].values) & np.isfinite(first[f.v].values))
 
 
 def _sources(base: Path, value):
@@ -408,7 +467,11 @@ def _grid(spec: S.Spec, flow, ds) -> Grid:
         xc, yc = np.asarray(ds[xname], dtype=float), np.asarray(ds[yname], dtype=float)
         u0 = np.asarray(ds[uname].isel({k: 0 for k in ds[uname].dims if k not in (xname, yname)}))
         land = ~np.isfinite(u0)
-        return Grid(x=_edges(xc), y=_edges(yc), shape=(xc.size, yc.size),
+        if xc.size * yc.size > spec.planning.max_cells:
+            raise ScenarioError(f"flow: the currents' own grid has {xc.size} x {yc.size} cells, more "
+                                f"than planning.max_cells = {spec.planning.max_cells:.3g}; give a "
+                                "domain with coarser cells, or raise planning.max_cells")
+        return Grid(x=_edges(xc), y=_edges(yc), shape=(xc.size, yc.size), max_cells=spec.planning.max_cells,
                     land=land if land.any() else None)
     if d.cells is not None:
         nx, ny = d.cells
@@ -422,7 +485,7 @@ def _grid(spec: S.Spec, flow, ds) -> Grid:
             if lo < flo - tol or hi > fhi + tol:
                 raise ScenarioError(f"domain.{axis} = [{lo:g}, {hi:g}]: outside the flow's extent "
                                     f"[{flo:g}, {fhi:g}]")
-    grid = Grid(x=d.x, y=d.y, shape=(nx, ny))
+    grid = Grid(x=d.x, y=d.y, shape=(nx, ny), max_cells=spec.planning.max_cells)
     if d.land == "flow" and ds is not None:
         t = flow.time_span()[0]
         t = t if np.isfinite(t) else 0.0
@@ -430,7 +493,7 @@ def _grid(spec: S.Spec, flow, ds) -> Grid:
         u, _ = flow.velocity(X, Y, t)
         land = ~np.isfinite(u)
         if land.any():
-            grid = Grid(x=d.x, y=d.y, shape=(nx, ny), land=land)
+            grid = Grid(x=d.x, y=d.y, shape=(nx, ny), land=land, max_cells=spec.planning.max_cells)
     return grid
 
 

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import yaml
 
+from oceanreach.scenarios.reading import NotYaml, read_yaml
 from oceanreach.scenarios.schema import ScenarioError, Spec, validate
 
 __all__ = ["apply_overrides", "dump", "load", "load_file", "names", "text"]
@@ -43,13 +44,8 @@ def description(name: str) -> str:
 
 
 def parse(source: str, label: str) -> dict:
-    try:
-        doc = yaml.safe_load(source)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise ScenarioError(f"{label}: not valid YAML{where}: {problem}") from None
+    """The document of a scenario file's text (YAML, read within :mod:`~.reading`'s limits)."""
+    doc = read_yaml(source, label)
     if doc is None:
         raise ScenarioError(f"{label}: the file is empty; see `oceanreach show double-gyre-kinematic`")
     return doc
@@ -167,8 +163,8 @@ def apply_overrides(doc, overrides) -> dict:
         if not sep or not key:
             raise ScenarioError(f"--set {item!r}: write key.path=value, e.g. --set vehicles[0].speed=0.3")
         try:
-            value = yaml.safe_load(raw) if raw.strip() else ""
-        except yaml.YAMLError:
+            value = read_yaml(raw, f"--set {key}") if raw.strip() else ""
+        except NotYaml:
             value = raw
         parts = _split(key)
         if not parts:

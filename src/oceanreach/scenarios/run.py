@@ -26,16 +26,12 @@ Files in ``out``:
 
 from __future__ import annotations
 
-import contextlib
-import os
-import secrets
-import shutil
 from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
-from oceanreach.errors import InvalidInput, UnreachableGoal
+from oceanreach.errors import UnreachableGoal
 from oceanreach.io.outputs import (
     formations_dataset,
     reach_dataset,
@@ -48,12 +44,9 @@ from oceanreach.planning.fly import flight_check
 from oceanreach.planning.plan import plan_many
 from oceanreach.scenarios import schema as S
 from oceanreach.scenarios.build import Problem, build
+from oceanreach.scenarios.folders import OutputExists, prepare_out, staging
 
 __all__ = ["OutputExists", "Quiet", "prepare_out", "run"]
-
-
-class OutputExists(InvalidInput):
-    """The output folder already holds a result (and ``force`` was not given)."""
 
 
 class Quiet:
@@ -81,54 +74,6 @@ def units(spec: S.Spec) -> dict:
             "heading": "radians counter-clockwise from +x"}
 
 
-def prepare_out(out: Path, force: bool) -> None:
-    """Refuse to replace an earlier result unless ``force``; refuse a folder that is not ours."""
-    if out.exists():
-        if not out.is_dir():
-            raise OutputExists(f"--out {out}: a file, not a folder; choose another --out")
-        entries = [p for p in out.iterdir() if not p.name.startswith(".")]
-        if entries and not (out / "summary.json").exists():
-            raise OutputExists(f"--out {out}: the folder holds other files, not an oceanreach result; "
-                               "choose another --out")
-        if entries and not force:
-            raise OutputExists(f"--out {out}: holds an earlier result; use --force to replace it, or "
-                               "choose another --out")
-
-
-@contextlib.contextmanager
-def _staging(out: Path):
-    """A hidden folder beside ``out``; on success it replaces ``out`` in one step."""
-    out.parent.mkdir(parents=True, exist_ok=True)
-    for stale in out.parent.glob(f".{out.name}.partial-*"):  # left by a run that was killed
-        pid = stale.name.rsplit("-", 2)[-2]
-        if not (pid.isdigit() and _alive(int(pid))):
-            shutil.rmtree(stale, ignore_errors=True)
-    stage = out.parent / f".{out.name}.partial-{os.getpid()}-{secrets.token_hex(3)}"
-    stage.mkdir()
-    try:
-        yield stage
-        if out.exists():
-            old = out.parent / f".{out.name}.old-{os.getpid()}-{secrets.token_hex(3)}"
-            os.replace(out, old)
-            os.replace(stage, out)
-            shutil.rmtree(old, ignore_errors=True)
-        else:
-            os.replace(stage, out)
-    except BaseException:
-        shutil.rmtree(stage, ignore_errors=True)
-        raise
-
-
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    return True
-
-
 def run(spec: S.Spec, out, *, doc: dict | None = None, base: Path | None = None, force: bool = False,
         report=None) -> dict:
     """Plan ``spec`` and write its outputs to the folder ``out``; returns the summary.
@@ -151,7 +96,7 @@ def run(spec: S.Spec, out, *, doc: dict | None = None, base: Path | None = None,
     prepare_out(out, force)
     problem = build(spec, base=base, progress=report)
     plans = _plan(problem, report)
-    with _staging(out) as stage:
+    with staging(out) as stage:
         summary = _write(problem, plans, stage, doc, report, base)
     report.done()
     return summary
@@ -182,6 +127,10 @@ def _unreached(problem: Problem, vs: list, who: str, exc: UnreachableGoal) -> st
                     f"{format_position(float(lon), float(lat))} {p.describe(' m', 0)}, narrower "
                     f"than the grid resolves: use domain.resolution <= {p.resolve_with:.0f} m")
         return msg
+    if exc.stopped:
+        return (", ".join(goal(k) for k in exc.goals) + ": enclosed: the front filled all the "
+                "water it can reach (closed off by land, obstacles or the current) and stopped, so "
+                "no t_max reaches it")
     t_max = problem.spec.planning.t_max
     when = "" if t_max is None else f" by planning.t_max = {t_max / 86400.0:g} days"
     return (", ".join(goal(k) for k in exc.goals) + f": not reached{when}; a later t_max, a "
@@ -217,7 +166,8 @@ def _plan(problem: Problem, report) -> dict:
                 f"front for {who}" + (" among obstacles" if obs else ""), *eta), **common)
         except UnreachableGoal as exc:
             raise UnreachableGoal(_unreached(problem, vs, who, exc), result=exc.result, goals=exc.goals,
-                                  enclosed=exc.enclosed, passage=exc.passage) from None
+                                  enclosed=exc.enclosed, passage=exc.passage,
+                                  stopped=exc.stopped) from None
         unreached += [v.name for v, r in zip(vs, routes, strict=True) if r is None]
         if p.compare_blind:
             # backtracked as the routes among the obstacles are (on the kept level sets when

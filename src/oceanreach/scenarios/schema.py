@@ -34,10 +34,14 @@ from pydantic import (
     model_validator,
 )
 
-from oceanreach.errors import InvalidInput
-from oceanreach.scenarios.units import quantity
+from oceanreach.errors import InvalidInput, shown
+from oceanreach.scenarios.units import LIMITS, NONDIMENSIONAL_LIMIT, plain, quantity
 
-__all__ = ["FLOW_KINDS", "ScenarioError", "Spec", "validate"]
+__all__ = ["BYTES_PER_CELL", "FLOW_KINDS", "ScenarioError", "Spec", "validate"]
+
+#: the memory a solve takes per cell of its grid, measured: peak resident memory of a run of
+#: double-gyre-kinematic grows from 311 MB at 201 x 101 cells to 455 MB at 801 x 401
+BYTES_PER_CELL = 500
 
 
 class ScenarioError(InvalidInput):
@@ -46,6 +50,9 @@ class ScenarioError(InvalidInput):
 
 def _system(info: ValidationInfo) -> str:
     return (info.context or {}).get("system", "nondimensional")
+
+
+TIME_LIMITS = {"SI": LIMITS[("SI", "time")][0], "nondimensional": NONDIMENSIONAL_LIMIT}
 
 
 def _q(dimension: str):
@@ -66,6 +73,7 @@ def _point(value, info: ValidationInfo) -> tuple[float, float]:
 
 
 Length = Annotated[float, _q("length")]
+Plain = Annotated[float, BeforeValidator(lambda v: plain(v))]  # a parameter of order one
 Speed = Annotated[float, _q("speed")]
 Time = Annotated[float, _q("time")]
 def _offset(value, info: ValidationInfo) -> tuple[float, float]:
@@ -77,8 +85,10 @@ def _offset(value, info: ValidationInfo) -> tuple[float, float]:
 Point = Annotated[tuple[float, float], BeforeValidator(_point)]  # (lon, lat) in geographic scenarios
 Offset = Annotated[tuple[float, float], BeforeValidator(_offset)]  # lengths (east, north)
 def _name(value):
-    if not isinstance(value, str) or not re.fullmatch(r"[A-Za-z0-9_.+-]{1,64}", value):
-        raise ValueError("need a name of 1 to 64 letters, digits and _ . + - (no spaces or /)")
+    # a name is a file name too (runs/NAME, NAME.png): never ".", ".." or hidden
+    if not isinstance(value, str) or not re.fullmatch(r"[A-Za-z0-9][A-Za-z0-9_.+-]{0,63}", value):
+        raise ValueError("need a name of 1 to 64 letters, digits and _ . + -, starting with a letter "
+                         "or digit (no spaces or /)")
     return value
 
 
@@ -112,7 +122,8 @@ class Domain(Section):
     y: tuple[Length, Length] | None = None
     lon: tuple[float, float] | None = None  # (west, east), degrees
     lat: tuple[float, float] | None = None  # (south, north), degrees
-    cells: tuple[Annotated[int, Field(ge=4)], Annotated[int, Field(ge=4)]] | None = None
+    cells: tuple[Annotated[int, Field(ge=4, le=1_000_000)],
+                 Annotated[int, Field(ge=4, le=1_000_000)]] | None = None
     resolution: Annotated[Length, Field(gt=0)] | None = None
     land: Literal["flow", "none", "coastline"] = "flow"
     coastline: Literal["h", "f", "i", "l", "c"] = "f"  # GSHHG resolution (geographic domains)
@@ -120,6 +131,22 @@ class Domain(Section):
     @property
     def geographic(self) -> bool:
         return self.lon is not None
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """``(nx, ny)``, the planning grid's cells (geographic domains: about, in the local
+        projection)."""
+        if self.cells is not None:
+            return self.cells
+        if self.geographic:
+            south, north = (math.radians(v) for v in self.lat)
+            width = math.radians(self.lon[1] - self.lon[0]) % (2 * math.pi) or 2 * math.pi
+            metres = 6_371_000.0
+            nx = width * metres * max(math.cos(south), math.cos(north)) / self.resolution
+            ny = (north - south) * metres / self.resolution
+        else:
+            nx, ny = ((hi - lo) / self.resolution for lo, hi in (self.x, self.y))
+        return max(4, round(nx)), max(4, round(ny))
 
     @model_validator(mode="after")
     def _check(self):
@@ -156,9 +183,9 @@ class KinematicDoubleGyreFlow(Section):
     """Shadden et al. (2005) on [0, 2] × [0, 1]."""
 
     kind: Literal["kinematic-double-gyre"]
-    A: float = 0.1
-    eps: float = 0.25
-    omega: float = 2 * math.pi / 10
+    A: Plain = 0.1
+    eps: Plain = 0.25
+    omega: Plain = 2 * math.pi / 10
 
 
 OCEAN_CONFIGS = ("double_gyre", "strait", "cavity", "philippines")
@@ -172,6 +199,7 @@ class OceanModelFlow(Section):
     parameters: dict[str, Any] = {}
     t_end: Annotated[Time, Field(gt=0)] | None = None  # end of the saved run (philippines: its duration)
     save_every: Annotated[Time, Field(gt=0)] | None = None
+    max_steps: Annotated[int, Field(ge=1)] = 1_000_000  # of the model run (checked before it starts)
 
     @model_validator(mode="after")
     def _check(self):
@@ -220,6 +248,26 @@ class Vehicle(Section):
     speed: Annotated[Speed, Field(gt=0)]
     release: Time = 0.0
 
+    @model_validator(mode="after")
+    def _check(self, info: ValidationInfo):
+        if self.goal == self.start:
+            raise ValueError("goal = start: a route needs a goal away from its start")
+        crossing = _distance(self.start, self.goal, info) / self.speed
+        limit = TIME_LIMITS[_system(info)]
+        if crossing > limit:
+            raise ValueError(f"speed = {self.speed:g}: the straight crossing from start to goal "
+                             f"alone takes {crossing:.3g}{' s' if _system(info) == 'SI' else ''}, "
+                             f"beyond {limit:g}; a faster vehicle")
+        return self
+
+
+def _distance(a, b, info: ValidationInfo) -> float:
+    """From ``a`` to ``b``: in the scenario's units, or metres (about) between lon/lat points."""
+    if not (info.context or {}).get("geographic"):
+        return math.dist(a, b)
+    lat = math.radians(0.5 * (a[1] + b[1]))
+    return 111_195.0 * math.hypot((b[0] - a[0]) * math.cos(lat), b[1] - a[1])
+
 
 class Follower(Section):
     name: Name
@@ -237,7 +285,7 @@ class CircleShape(Section):
 class EllipseShape(Section):
     kind: Literal["ellipse"]
     semi_axes: tuple[Annotated[Length, Field(gt=0)], Annotated[Length, Field(gt=0)]]
-    angle_deg: float = 0.0  # of the first semi-axis, counter-clockwise from +x
+    angle_deg: Plain = 0.0  # of the first semi-axis, counter-clockwise from +x
 
 
 class PolygonShape(Section):
@@ -306,8 +354,8 @@ class ObstacleSpec(Section):
 
 class RegularPolygonScore(Section):
     kind: Literal["regular-polygon"]
-    lambda_side: Annotated[float, Field(ge=0)] = 1.0
-    lambda_angle: Annotated[float, Field(ge=0)] = 0.0
+    lambda_side: Annotated[Plain, Field(ge=0)] = 1.0
+    lambda_angle: Annotated[Plain, Field(ge=0)] = 0.0
 
     @model_validator(mode="after")
     def _check(self):
@@ -331,15 +379,15 @@ class Formation(Section):
     leader: Vehicle
     followers: Annotated[list[Follower], Field(min_length=1)]
     score: ScoreSpec = RegularPolygonScore(kind="regular-polygon")
-    N: Annotated[int, Field(ge=1)] | None = 3
+    N: Annotated[int, Field(ge=1, le=1000)] | None = 3
     times: list[Time] | None = None
     d_min: Annotated[Length, Field(ge=0)] = 0.0
     d_max: Annotated[Length, Field(gt=0)] | None = None
     fallback: Literal["relax", "error"] = "relax"
     reference: Literal["leader", "centre"] = "leader"
-    along: Annotated[int, Field(ge=0)] = 0  # sub-times per interval where bounds and γ are checked
+    along: Annotated[int, Field(ge=0, le=100)] = 0  # sub-times per interval where bounds and γ are checked
     regroup: Flag = False  # the leader's front is searched too when the followers cannot keep up
-    max_delay: Annotated[float, Field(ge=0)] = 0.25  # regroups' delay, a fraction of the leader's time
+    max_delay: Annotated[Plain, Field(ge=0)] = 0.25  # regroups' delay, a fraction of the leader's time
     # fractions of the speed the vehicles may also take in an interval (Remark 3); [] keeps every
     # segment time-optimal
     slow: list[Annotated[float, Field(gt=0, lt=1)]] = []
@@ -368,6 +416,11 @@ class Planning(Section):
     simulate: Flag = True  # re-simulate every heading schedule open-loop (miss distance)
     compare_blind: Flag = False  # also plan ignoring the obstacles ("-blind" routes)
     unreachable: Literal["raise", "skip"] = "raise"
+    # limits on the work, checked before it starts (raise them for a bigger machine or a longer
+    # wait): cells of the grid, time steps of a solve, memory (GB; default 80 % of the machine's)
+    max_cells: Annotated[int, Field(ge=16)] = 10_000_000
+    max_steps: Annotated[int, Field(ge=1)] = 1_000_000
+    max_memory: Annotated[Plain, Field(gt=0)] | None = None
 
 
 class Outputs(Section):
@@ -385,7 +438,7 @@ class Spec(Section):
 
     oceanreach: str | None = None  # the version that wrote the file (as-run copies)
     name: Name
-    description: str = ""
+    description: Annotated[str, Field(max_length=4000)] = ""
     units: Literal["nondimensional", "SI"] = "nondimensional"
     start_date: datetime | None = None  # UTC date of t = 0 (geographic scenarios)
     domain: Domain | None = None
@@ -408,10 +461,24 @@ class Spec(Section):
         dup = sorted({n for n in onames if onames.count(n) > 1})
         if dup:
             raise ValueError(f"obstacle names must be unique; repeated: {', '.join(dup)}")
+        t_max = self.planning.t_max
+        late = [v.name for v in self.vehicles + [f.leader for f in self.formations]
+                if t_max is not None and v.release >= t_max]
+        if late:
+            raise ValueError(f"planning.t_max = {t_max:g}: not later than the release of "
+                             f"{', '.join(late[:3])}; the latest arrival comes after the release")
         if self.planning.compare_blind and not self.obstacles:
             raise ValueError("planning.compare_blind = true needs obstacles")
         if self.domain is None and not isinstance(self.flow, OceanModelFlow | FileFlow):
             raise ValueError(f"flow kind {self.flow.kind!r} has no grid of its own: give a domain")
+        if self.domain is not None:
+            nx, ny = self.domain.shape
+            if nx * ny > self.planning.max_cells:
+                raise ValueError(
+                    f"domain: {nx} x {ny} = {nx * ny:.3g} cells, more than planning.max_cells = "
+                    f"{self.planning.max_cells:.3g} (a solve keeps about {BYTES_PER_CELL} bytes a "
+                    f"cell: {nx * ny * BYTES_PER_CELL / 1e9:.3g} GB); use coarser cells, or raise "
+                    "planning.max_cells")
         geo = self.domain is not None and self.domain.geographic
         if geo and self.units != "SI":
             raise ValueError("a geographic domain (lon, lat) needs units: SI")
@@ -445,7 +512,7 @@ def validate(doc: Any, *, source: str = "scenario") -> Spec:
                             f"got {type(doc).__name__}")
     system = doc.get("units", "nondimensional")
     if system not in ("nondimensional", "SI"):
-        raise ScenarioError(f"{source}: units = {system!r}: need nondimensional or SI")
+        raise ScenarioError(f"{source}: units = {_short(system)}: need nondimensional or SI")
     domain = doc.get("domain")
     geographic = isinstance(domain, dict) and ("lon" in domain or "lat" in domain)
     try:
@@ -495,7 +562,7 @@ def describe(error: dict, doc) -> str:
         return f"{path}: missing 'kind'; one of {', '.join(tags)}"
     if kind == "union_tag_invalid":
         tags = ", ".join(_expected_tags(error))
-        return f"{path}.kind = {error['input'].get('kind')!r}: must be one of {tags}"
+        return f"{path}.kind = {_short(error['input'].get('kind'))}: must be one of {tags}"
     if kind == "extra_forbidden":
         return f"{path}: unknown key"
     value = error.get("input")
@@ -516,5 +583,4 @@ def _lower(msg: str) -> str:
 
 
 def _short(value) -> str:
-    text = repr(value)
-    return text if len(text) <= 60 else text[:57] + "..."
+    return shown(value)

@@ -16,9 +16,9 @@ import math
 import re
 from typing import Literal
 
-from oceanreach.errors import InvalidInput
+from oceanreach.errors import InvalidInput, shown
 
-__all__ = ["Dimension", "System", "factor", "quantity", "registry"]
+__all__ = ["Dimension", "System", "factor", "plain", "quantity", "registry"]
 
 Dimension = Literal["length", "speed", "time"]
 System = Literal["nondimensional", "SI"]
@@ -27,6 +27,16 @@ System = Literal["nondimensional", "SI"]
 SI = {"length": "m", "speed": "m/s", "time": "s"}
 EXAMPLES = {"length": "'20 km', '5 NM', '500 m'", "speed": "'25 cm/s', '0.5 kt', '0.3 m s-1'",
             "time": "'2 days', '1 week', '12 h', '30 minutes'"}
+#: the largest magnitude of a quantity, and where it comes from
+LIMITS = {
+    ("SI", "speed"): (25.0, "m/s", "faster than any vehicle or current this planning is for: "
+                      "gliders fly 0.2–0.5 m/s, AUVs 1–3 m/s, the fastest tidal currents about 10 m/s"),
+    ("SI", "length"): (4.0e7, "m", "longer than the Earth's circumference"),
+    ("SI", "time"): (3.2e8, "s", "more than ten years from t = 0"),
+}
+#: nondimensional quantities are of order one (lengths in units of the domain, times in the
+#: flow's time scale); a million bounds them well inside double precision
+NONDIMENSIONAL_LIMIT = 1.0e6
 #: spellings of the field that pint does not know, as whole words
 _ALIASES = {"NM": "nmi"}
 
@@ -51,7 +61,7 @@ def quantity(value, dimension: Dimension, system: System, where: str | None = No
     InvalidInput
         Not a finite number, an unknown unit, or a unit in a nondimensional scenario.
     """
-    pre = "" if where is None else f"{where} = {value!r}: "
+    pre = "" if where is None else f"{where} = {shown(value)}: "
     if isinstance(value, bool):
         raise InvalidInput(f"{pre}need a number{_hint(dimension, system)}")
     if isinstance(value, int | float):
@@ -74,6 +84,32 @@ def quantity(value, dimension: Dimension, system: System, where: str | None = No
         raise InvalidInput(f"{pre}need a number{_hint(dimension, system)}")
     if not math.isfinite(out):
         raise InvalidInput(f"{pre}need a finite number")
+    _check_range(out, dimension, system, pre)
+    return out
+
+
+def _check_range(value: float, dimension: str, system: str, pre: str) -> None:
+    if system == "SI":
+        limit, unit, why = LIMITS[(system, dimension)]
+    else:
+        limit, unit, why = NONDIMENSIONAL_LIMIT, "", "nondimensional values are of order one"
+    if abs(value) > limit:
+        raise InvalidInput(f"{pre}beyond ±{limit:g}{' ' + unit if unit else ''} ({why})")
+
+
+def plain(value, where: str | None = None) -> float:
+    """A plain number (no unit) of order one: finite, at most :data:`NONDIMENSIONAL_LIMIT`."""
+    pre = "" if where is None else f"{where} = {shown(value)}: "
+    if isinstance(value, bool) or not isinstance(value, int | float | str):
+        raise InvalidInput(f"{pre}need a number")
+    try:
+        out = float(value)
+    except ValueError:
+        raise InvalidInput(f"{pre}need a number") from None
+    if not math.isfinite(out):
+        raise InvalidInput(f"{pre}need a finite number")
+    if abs(out) > NONDIMENSIONAL_LIMIT:
+        raise InvalidInput(f"{pre}beyond ±{NONDIMENSIONAL_LIMIT:g} (a parameter of order one)")
     return out
 
 
