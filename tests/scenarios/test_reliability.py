@@ -76,6 +76,8 @@ formations:
 """, "formations[0].N = 1000000: must be less than or equal to 1000"),
     ("ocean model of 10^9 steps", MODEL.replace("t_end: 0.1", "t_end: 100000.0"),
      "flow.t_end = 100000: 1e+09 time steps of dt = 0.0001 on 16 x 16 cells, more than max_steps"),
+    ("ocean model to t = 9.2e18", MODEL.replace("t_end: 0.1", "t_end: 9.2e+18"),
+     "flow.t_end = 9.2e+18: beyond ±1e+06"),
     ("ocean model saving more often than it steps",
      MODEL.replace("save_every: 0.005", "save_every: 5.0e-11"),
      "flow.save_every = 5e-11: shorter than the model's time step dt = 0.0001"),
@@ -272,3 +274,21 @@ def test_options_are_refused_in_one_line(capsys, argv, message):
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert message in err and err.startswith("oceanreach: error: ") and err.count("\n") == 1, err
+
+
+def test_a_goal_in_a_lake_is_enclosed_and_no_t_max_is_offered(tmp_path, capsys):
+    import numpy as np
+    import xarray as xr
+
+    x, y = np.linspace(0.0, 2.0, 41), np.linspace(0.0, 1.0, 21)
+    u = np.zeros((2, y.size, x.size))
+    u[:, 10:17, 30:37] = np.nan  # an island (NaN in every record) ...
+    u[:, 12:15, 32:35] = 0.0  # ... with a lake in it
+    xr.Dataset({"u": (("time", "y", "x"), u), "v": (("time", "y", "x"), np.zeros_like(u))},
+               coords={"time": [0.0, 100.0], "y": y, "x": x}).to_netcdf(tmp_path / "lake.nc")
+    text = BASE.replace(GYRE_MODEL[0], "flow: {kind: file, path: lake.nc}")
+    code = _run(tmp_path, text.replace("goal: [1.7, 0.7]", "goal: [1.65, 0.65]"))
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert "enclosed: the water there is not joined to the start's on this grid, and no t_max can " \
+        "reach it" in err and "t_max, or the end of the currents, limits" not in err, err

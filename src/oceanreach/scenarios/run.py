@@ -109,8 +109,9 @@ def _unreached(problem: Problem, vs: list, who: str, exc: UnreachableGoal) -> st
     name, goals in lon/lat, passages in metres and t_max in days."""
     geo = problem.geo
     if geo is None or not exc.goals:
-        return (f"vehicles {who}: {exc} (planning.t_max, or the end of the currents, limits the "
-                "mission)")
+        limited = "" if exc.enclosed or exc.stopped else (
+            " (planning.t_max, or the end of the currents, limits the mission)")
+        return f"vehicles {who}: {exc}{limited}"
     from oceanreach.geo import format_position
 
     def goal(k):
