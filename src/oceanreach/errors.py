@@ -75,4 +75,34 @@ class ObstacleViolation(PlanningError):
 
 class BacktrackFailure(PlanningError):
     """Backtracking lost the front: the route's point at the start front's time is not on that
-    front (a failure of the solve, never returned as a result)."""
+    front (a failure of the solve, never returned as a result).
+
+    The message is ``why`` with its places ``{0}``, ``{1}``, ... (``points``, in the grid's
+    units) and its time ``{t}`` written in: :meth:`restated` writes them in a caller's units
+    (lon/lat and dates in a geographic run); ``route`` names the route.
+    """
+
+    def __init__(self, why: str, *, route: str | None = None, points=(), t: float | None = None,
+                 position=None, time=None) -> None:
+        self.why, self.route, self.t = why, route, t
+        self.points = tuple((float(x), float(y)) for x, y in points)
+        self._position = position or (lambda x, y: f"({x:g}, {y:g})")
+        self._time = time or (lambda t: f"t = {t:g}")
+        super().__init__(str(self))
+
+    def __str__(self) -> str:
+        places = [self._position(x, y) for x, y in self.points]
+        when = "" if self.t is None else self._time(self.t)
+        text = self.why.format(*places, t=when)
+        return text if self.route is None else f"route {self.route!r}: {text}"
+
+    def named(self, route: str) -> BacktrackFailure:
+        """The same failure, of the route ``route``."""
+        return BacktrackFailure(self.why, route=route, points=self.points, t=self.t,
+                                position=self._position, time=self._time)
+
+    def restated(self, position, time) -> BacktrackFailure:
+        """The same failure with places written by ``position(x, y)`` and the time by
+        ``time(t)``."""
+        return BacktrackFailure(self.why, route=self.route, points=self.points, t=self.t,
+                                position=position, time=time)

@@ -320,3 +320,26 @@ def test_a_run_from_a_file_redraws_and_runs_again_from_its_own_folder(forecast, 
     assert main(["plot", str(out)]) == 0
     assert main(["run", str(out / "scenario.yaml"), "--out", str(tmp_path / "again"), "--quiet"]) == 0
     assert (tmp_path / "again" / "routes.csv").read_bytes() == (out / "routes.csv").read_bytes()
+
+
+def test_a_backtracking_failure_is_said_in_lon_lat_and_dates(tmp_path, capsys, monkeypatch):
+    import sys
+
+    import yaml
+
+    from oceanreach.errors import BacktrackFailure
+
+    problem = build(validate(OPEN_SEA), base=tmp_path)
+    x, y = problem.geo.projection.forward(131.0, 13.0)
+
+    def failing(problem, report):
+        raise BacktrackFailure("walked back to {0} at {t}: lost", route="glider", points=[(x, y)],
+                               t=86400.0 + 1800.0)
+
+    monkeypatch.setattr(sys.modules["oceanreach.scenarios.run"], "_plan", failing)
+    path = tmp_path / "open-sea.yaml"
+    path.write_text(yaml.safe_dump(OPEN_SEA), encoding="utf-8")
+    assert main(["run", str(path), "--out", str(tmp_path / "out"), "--quiet"]) == 1
+    err = capsys.readouterr().err
+    assert err == ("oceanreach: failed: route 'glider': walked back to 13°00.0'N 131°00.0'E at "
+                   "2026-02-06T00:30Z: lost\n"), err

@@ -412,10 +412,10 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
         if best is None:
             k = int(np.argmax(speeds))
             raise BacktrackFailure(
-                f"route {name!r}: the stretch from ({xy[k][0]:g}, {xy[k][1]:g}) at t = "
-                f"{times[k]:g} needs {speeds[k] / F:.3g} × the vehicle's speed through the water "
-                "on the planned times, and flown at its speed the route meets currents it cannot "
-                "hold against: refine the grid")
+                f"the stretch from {{0}} at {{t}} needs {speeds[k] / F:.3g} × the vehicle's speed "
+                "through the water on the planned times, and flown at its speed the route meets "
+                "currents it cannot hold against: refine the grid", route=name, points=[xy[k]],
+                t=times[k])
         t, xy, heading, speeds = best
         if speeds is not None and np.all(speeds == F):
             speeds = None
@@ -452,10 +452,9 @@ def _walked(walk, disc, coast, goal, t_goal, first, towards, step, flow, F, name
         try:
             w = walk.run(goal, t_goal, first, towards, through)
         except BacktrackFailure as exc:
-            raise BacktrackFailure(f"route {name!r}: {exc}") from None
+            raise exc.named(name) from None
         except FlowError as exc:  # (walked again later, past the currents' end)
-            raise BacktrackFailure(f"route {name!r}: flown at its speed, it would still be under "
-                                   f"way when the currents end ({exc})") from None
+            raise _past_the_end(name, exc) from None
         walks.append(w)
         if not through and not np.isfinite(w.t_start_front) and \
                 _visible_ray(disc, coast, w.xy[-1]) is None:
@@ -469,8 +468,13 @@ def _walked(walk, disc, coast, goal, t_goal, first, towards, step, flow, F, name
     try:
         return _joined(disc, w, flow, F, name, coast)
     except FlowError as exc:  # (a walk taken later, past the currents' end)
-        raise BacktrackFailure(f"route {name!r}: flown at its speed, it would still be under way "
-                               f"when the currents end ({exc})") from None
+        raise _past_the_end(name, exc) from None
+
+
+def _past_the_end(name: str, exc: FlowError) -> BacktrackFailure:
+    text = str(exc).replace("{", "{{").replace("}", "}}")
+    return BacktrackFailure(f"flown at its speed, it would still be under way when the currents "
+                            f"end ({text})", route=name)
 
 def _currents(grid, flow):
     """``vel(p, t)`` and ``vel_many(points, t)``: the current, at the nearest water where a
@@ -535,10 +539,10 @@ def _joined(disc, w, flow, speed, name, coast):
     ray = _visible_ray(disc, coast, b)
     if ray is None:
         raise BacktrackFailure(
-            f"route {name!r}: walked back from the goal, the route reaches the start's time at "
-            f"({b[0]:g}, {b[1]:g}), outside the start front and beyond the coast from it: the "
-            "arrival-time field cannot be followed there (a passage narrower than the grid "
-            "resolves?): refine the grid")
+            "walked back from the goal, the route reaches the start's time at {0}, outside the "
+            "start front and beyond the coast from it: the arrival-time field cannot be followed "
+            "there (a passage narrower than the grid resolves?): refine the grid", route=name,
+            points=[b])
     ray_t, ray_xy = ray
     if float(np.hypot(*(b - ray_xy[-1]))) <= 1e-9 * max(float(np.hypot(*b)), 1.0):
         t_b = ray_t[-1]

@@ -75,8 +75,9 @@ def fly(xy: np.ndarray, t_start: float, speed, flow, *, name: str = "route",
     try:
         return _fly(xy, t_start, speed, flow, name, full, return_speeds)
     except FlowError as exc:
-        raise BacktrackFailure(f"route {name!r}: flown at its speed, it would still be under way "
-                               f"when the currents end ({exc})") from None
+        text = str(exc).replace("{", "{{").replace("}", "}}")
+        raise BacktrackFailure(f"flown at its speed, it would still be under way when the currents "
+                               f"end ({text})", route=name) from None
 
 
 def _fly(xy, t_start, speed, flow, name, full, return_speeds):
@@ -92,8 +93,8 @@ def _fly(xy, t_start, speed, flow, name, full, return_speeds):
         d = b - a
         L = float(np.hypot(d[0], d[1]))
         if L == 0.0:
-            raise BacktrackFailure(f"route {name!r}: two consecutive points coincide at "
-                                   f"({a[0]:g}, {a[1]:g}), t = {t[k]:g}")
+            raise BacktrackFailure("two consecutive points coincide at {0}, {t}", route=name,
+                                   points=[a], t=t[k])
         d = d / L
         F = float(speeds[k])
         s, h, u, v = _held(a, b, d, L, t[k], F, flow)
@@ -102,10 +103,10 @@ def _fly(xy, t_start, speed, flow, name, full, return_speeds):
             s, h, u, v = _held(a, b, d, L, t[k], F, flow)
         if not np.isfinite(s):
             raise BacktrackFailure(
-                f"route {name!r}: the stretch from ({a[0]:g}, {a[1]:g}) to ({b[0]:g}, {b[1]:g}) "
-                f"at t = {t[k]:g} cannot be flown at speed {F:g}: across it the current there "
-                f"({u:g}, {v:g}) is stronger than {TOLERANCE:g} × the vehicle, or so strong "
-                "against it that it would pass after the currents end")
+                f"the stretch from {{0}} to {{1}} at {{t}} cannot be flown at speed {F:g}: across it "
+                f"the current there ({u:g}, {v:g}) is stronger than {TOLERANCE:g} × the vehicle, "
+                "or so strong against it that it would pass after the currents end", route=name,
+                points=[a, b], t=t[k])
         t[k + 1] = t[k] + L / s
         heading[k] = h
     c, sn = np.cos(heading), np.sin(heading)

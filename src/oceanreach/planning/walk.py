@@ -282,9 +282,8 @@ class Walk:
                 return q, t - h, s_q, h
             h *= 0.5
         raise BacktrackFailure(
-            f"at ({p[0]:g}, {p[1]:g}), t = {t:g}: no heading keeps the vehicle off the coast "
-            "and the obstacles there (the current pushes it onto them faster than it can hold "
-            "off)")
+            "at {0}, {t}: no heading keeps the vehicle off the coast and the obstacles there (the "
+            "current pushes it onto them faster than it can hold off)", points=[p], t=t)
 
     def on_front(self, p, q, t: float, h: float, s_q: float) -> float:
         """The route's time at ``q``, the step back from ``(p, t)`` over ``h``: ``t − h``, or
@@ -341,9 +340,9 @@ class Walk:
                 return step
         p, t = out.xy[-1], out.t[-1]
         raise BacktrackFailure(
-            f"at ({p[0]:g}, {p[1]:g}), t = {t:g}: no heading keeps the vehicle off the coast "
-            "and the obstacles there (the current pushes it onto them faster than it can hold "
-            "off), nor from the route's last points")
+            "at {0}, {t}: no heading keeps the vehicle off the coast and the obstacles there (the "
+            "current pushes it onto them faster than it can hold off), nor from the route's last "
+            "points", points=[p], t=t)
 
     # ----------------------------------------------------------------- the start
     def meets_start(self, p, t: float, s_p: float):

@@ -31,7 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
-from oceanreach.errors import UnreachableGoal
+from oceanreach.errors import BacktrackFailure, UnreachableGoal
 from oceanreach.io.outputs import (
     formations_dataset,
     reach_dataset,
@@ -95,7 +95,12 @@ def run(spec: S.Spec, out, *, doc: dict | None = None, base: Path | None = None,
     report = report or Quiet()
     prepare_out(out, force)
     problem = build(spec, base=base, progress=report)
-    plans = _plan(problem, report)
+    try:
+        plans = _plan(problem, report)
+    except BacktrackFailure as exc:
+        if problem.geo is None:
+            raise
+        raise _in_lonlat(exc, problem.geo) from None
     with staging(out) as stage:
         summary = _write(problem, plans, stage, doc, report, base)
     report.done()
@@ -136,6 +141,21 @@ def _unreached(problem: Problem, vs: list, who: str, exc: UnreachableGoal) -> st
     when = "" if t_max is None else f" by planning.t_max = {t_max / 86400.0:g} days"
     return (", ".join(goal(k) for k in exc.goals) + f": not reached{when}; a later t_max, a "
             "faster vehicle or currents that last longer may reach it")
+
+def _in_lonlat(exc: BacktrackFailure, geo) -> BacktrackFailure:
+    """A failure of the backtracking in a geographic run's units: places in lon/lat, times as
+    dates."""
+    from oceanreach.geo import format_position
+
+    def position(x, y):
+        lon, lat = geo.projection.inverse(x, y)
+        return format_position(float(lon), float(lat))
+
+    def time(t):
+        return f"{np.datetime_as_string(geo.date(t), unit='m')}Z"
+
+    return exc.restated(position, time)
+
 
 def _arrival_estimate(vs: list, t_max) -> float:
     """When the last of the vehicles ``vs`` (one solve) may arrive, for the progress bar: the
