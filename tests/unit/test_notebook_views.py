@@ -44,3 +44,17 @@ def test_formation_result_repr_and_dataframe():
     df = res.to_dataframe()
     assert list(df.columns) == ["gamma", "side_1", "side_2", "side_3"] and df.index.name == "t"
     np.testing.assert_array_equal(df["side_2"].to_numpy(), sides[:, 1])
+    html = res._repr_html_()
+    assert html.startswith("<table>") and "mean 0.2, max 0.4" in html and "0.1 to 0.2" in html
+
+
+def test_notebooks_show_html_tables_of_the_results():
+    flow, grid = _gyre()
+    res = orc.reach(flow, grid, start=(0.3, 0.3), goals=[(1.7, 0.7)], speed=0.2)
+    html = res._repr_html_()
+    assert html.startswith("<table>") and "101 × 51 cells" in html
+    assert f"arrives at {res.goal_times[0]:.6g}" in html
+    route = orc.plan(flow, grid, start=(0.3, 0.3), goal=(1.7, 0.7), speed=0.2, name="<glider>")
+    html = route._repr_html_()
+    assert "Route &#x27;&lt;glider&gt;&#x27;" in html and f"{route.arrival_time:.6g}" in html
+    assert "miss distance" in html

@@ -130,6 +130,16 @@ class FormationResult:
                 f"γ mean {self.gamma_mean:.3g} max {self.gamma_max:.3g}, sides {self.sides.min():.3g}–"
                 f"{self.sides.max():.3g}, {len(self.events)} events)")
 
+    def _repr_html_(self) -> str:
+        from oceanreach.io.html import table
+
+        rows = [("vehicles", ", ".join(r.name for r in self.routes)),
+                ("optimisations", len(self.optimisations)),
+                ("γ", f"mean {self.gamma_mean:.3g}, max {self.gamma_max:.3g}"),
+                ("sides", f"{self.sides.min():.3g} to {self.sides.max():.3g}"),
+                ("leader's arrival", f"{self.leader.arrival_time:.6g}"), ("events", len(self.events))]
+        return table("FormationResult", rows)
+
     def summary(self) -> dict:
         return {
             "gamma_mean": self.gamma_mean, "gamma_max": self.gamma_max,

@@ -45,6 +45,19 @@ class ReachResult:
                 f"{100.0 * reached.sum() / max(int(self.grid.water.sum()), 1):.0f} % of the water, "
                 f"goal times [{times}])")
 
+    def _repr_html_(self) -> str:
+        from oceanreach.io.html import table
+
+        reached = np.isfinite(self.arrival) & self.grid.water
+        rows = [("grid", f"{self.grid.nx} × {self.grid.ny} cells"),
+                ("start", tuple(float(v) for v in self.start)), ("speed", f"{self.speed:g}"),
+                ("t0", f"{self.t0:g}"), ("t_end", f"{self.t_end:.6g}"),
+                ("water reached", f"{100.0 * reached.sum() / max(int(self.grid.water.sum()), 1):.1f} %")]
+        rows += [(f"goal {tuple(float(v) for v in g)}",
+                  "unreached" if t is None or not np.isfinite(t) else f"arrives at {t:.6g}")
+                 for g, t in zip(self.goals, self.goal_times, strict=True)]
+        return table("ReachResult", rows)
+
     def to_xarray(self):
         """The arrival-time field and six fronts as a CF-1.8 ``xarray.Dataset`` (what
         ``reach.nc`` holds for one solve, see :func:`oceanreach.io.outputs.reach_dataset`)."""

@@ -139,3 +139,17 @@ class Route:
             f"Route({self.name!r}, start={self.start}, goal={self.goal}, t0={self.t0:g}, "
             f"arrival_time={self.arrival_time:.6g}, length={self.length:.6g}, n={self.t.size})"
         )
+
+    def _repr_html_(self) -> str:
+        from oceanreach.io.html import table
+
+        flight = self.info.get("flight") or {}
+        rows = [("start", self.start), ("goal", self.goal), ("release t0", f"{self.t0:.6g}"),
+                ("arrival time", f"{self.arrival_time:.6g}"),
+                ("duration", f"{self.arrival_time - self.t0:.6g}"), ("length", f"{self.length:.6g}"),
+                ("speed", f"{self.speed:g}"), ("points", self.t.size)]
+        if np.isfinite(self.miss_distance):
+            rows.append(("miss distance (heading schedule flown)", f"{self.miss_distance:.3g}"))
+        if "max_speed_ratio" in flight:
+            rows.append(("largest speed through the water / F", f"{flight['max_speed_ratio']:.4g}"))
+        return table(f"Route {self.name!r}", rows)
