@@ -62,4 +62,5 @@ def test_two_groups_keep_their_triangles(cache, tmp_path):
                  for i, a in enumerate(pts) for b in pts[i + 1:]]
             assert max(d) <= 40e3
     assert all(r["on_land_m"] == 0.0 for r in s["geographic"]["routes"])
+    assert all("times_go_back_at" not in v["flight"] for v in s["vehicles"])  # every route flown forward
     assert (out / "formation-south.png").exists() and (out / "formation-north.png").exists()
