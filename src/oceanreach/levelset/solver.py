@@ -138,12 +138,7 @@ def reach(
                                 f"data (t = {span_end:g}); release earlier, or give currents that "
                                 "last longer")
             t_max = min(t_max, span_end)
-    try:
-        t_max = float(t_max)
-    except (TypeError, ValueError):
-        raise InvalidInput(f"t_max = {t_max!r}: need a number") from None
-    if not t_max > t0:
-        raise InvalidInput(f"t_max = {t_max!r}: must be later than t0 = {t0!r}")
+    t_max = float(t_max)  # (a given one checked with the speed, a default one later than t0)
     flow.check_span(t0, t_max)
     obstacles = _check_obstacles(obstacles, start, goals, t0, t_max)
 
