@@ -92,3 +92,18 @@ def test_bars_with_percentage_on_a_terminal_and_none_elsewhere():
     quiet = Progress(plain)
     assert quiet.front("front", 0.0, 10.0) is None and quiet.count("x") is None
     assert plain.getvalue() == ""
+
+
+def test_a_bug_is_a_failure_not_bad_input(monkeypatch, capsys):
+    import sys
+
+    import oceanreach.scenarios.run  # noqa: F401  (the module; the package's run() shadows it)
+    from oceanreach.cli.main import main
+
+    def broken(*args, **kwargs):
+        raise ValueError("cannot reshape array of size 0")
+
+    monkeypatch.setattr(sys.modules["oceanreach.scenarios.run"], "build", broken)
+    assert main(["run", "double-gyre-kinematic", "--out", "never-written", "--quiet"]) == 1
+    err = capsys.readouterr().err
+    assert err == "oceanreach: failed: ValueError: cannot reshape array of size 0\n"

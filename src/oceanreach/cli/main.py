@@ -105,7 +105,7 @@ def main(argv: list[str] | None = None) -> int:
     except (ObstacleViolation, BacktrackFailure) as exc:  # a failure of the solve, not of the input
         print(f"oceanreach: failed: {exc}", file=sys.stderr)
         return 1
-    except (PlanningError, ValueError) as exc:
+    except PlanningError as exc:  # bad input: every error a user can cause is one
         print(f"oceanreach: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

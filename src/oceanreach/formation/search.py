@@ -49,7 +49,7 @@ def _pruned(centre, fronts, d_min, d_max, tracks=None, centre_track=None):
         tracks = [np.asarray(t, dtype=float) for t in tracks]
     cand = []
     for f in tracks:
-        d = np.hypot(f[..., 0] - C[:, 0], f[..., 1] - C[:, 1]).reshape(f.shape[0], -1)
+        d = np.hypot(f[..., 0] - C[:, 0], f[..., 1] - C[:, 1])  # (n_k, S), n_k may be 0
         cand.append(f[np.all((d >= d_min) & (d <= d_max), axis=1)])
     return C, cand, tuple(int(c.shape[0]) for c in cand)
 

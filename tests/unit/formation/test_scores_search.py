@@ -7,6 +7,7 @@ import pytest
 
 from oceanreach.errors import InvalidInput
 from oceanreach.formation import FixedOffsets, RegularPolygon, gamma_angle, gamma_side, search
+from oceanreach.formation.search import search_regular
 
 RNG = np.random.default_rng(7)
 
@@ -183,3 +184,12 @@ def test_a_bound_broken_inside_the_interval_excludes_a_candidate():
         res = finder(score, L_track[-1], [np.array([far[-1], ok[-1]]), near[-1:]], 0.0, 1.5,
                      tracks=[np.array([far, ok]), near[None]], leader_track=L_track)
         np.testing.assert_array_equal(res.points, [ok[-1], near[-1]])
+
+
+def test_a_follower_without_candidates_is_infeasible_not_an_error():
+    # (after a search among the segments already known, a follower may have none)
+    empty = np.empty((0, 3, 2))
+    some = np.zeros((4, 3, 2)) + [1.0, 0.0]
+    res = search_regular(RegularPolygon(1.0, 0.0), (0.0, 0.0), [empty[:, -1], some[:, -1]], 0.0, 2.0,
+                         tracks=[empty, some], leader_track=np.zeros((3, 2)))
+    assert res.points is None and res.candidates == (0, 4)
