@@ -189,7 +189,7 @@ def test_a_bound_broken_inside_the_interval_excludes_a_candidate():
 def test_a_follower_without_candidates_is_infeasible_not_an_error():
     # (after a search among the segments already known, a follower may have none)
     empty = np.empty((0, 3, 2))
-    some = np.zeros((4, 3, 2)) + [1.0, 0.0]
+    some = np.tile([1.0, 0.0], (4, 3, 1))
     res = search_regular(RegularPolygon(1.0, 0.0), (0.0, 0.0), [empty[:, -1], some[:, -1]], 0.0, 2.0,
                          tracks=[empty, some], leader_track=np.zeros((3, 2)))
     assert res.points is None and res.candidates == (0, 4)
