@@ -464,9 +464,6 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
     planned = leader  # the leader's time-optimal route from its start
     route_L, route_from, leader_parts = leader, float(t0), []  # the leader's plan in force
     where = [np.asarray(p, dtype=float) for p in followers]
-    # when each follower is at its point (a segment flown at full speed may arrive after the
-    # optimisation time it was planned for: the next one then starts when the vehicle is there)
-    ready = [float(t0)] * len(followers)
     segments = [[] for _ in followers]
     optimisations, events = [], []
     t_prev = float(t0)
@@ -476,13 +473,7 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
         if progress is not None and k_opt:
             progress(k_opt, len(T))
         w0 = _time.perf_counter()
-        for k, t_k in enumerate(ready):
-            if not t_k < t_next:
-                raise FormationInfeasible(
-                    f"follower-{k + 1} reaches its point of t = {t_prev:g} only at t = {t_k:g}, not "
-                    f"before the next optimisation time {t_next:g}: use more intervals (N) or a "
-                    "finer grid")
-        fronts = [_Fronts([_Front(flow, grid, tuple(where[k]), ready[k], t_next, a * float(speeds[k + 1]),
+        fronts = [_Fronts([_Front(flow, grid, tuple(where[k]), t_prev, t_next, a * float(speeds[k + 1]),
                                   settings, obstacles, spacing) for a in (1.0, *slow)])
                   for k in range(len(followers))]
         sub = t_prev + (t_next - t_prev) * np.arange(1, along + 2) / (along + 1)
@@ -570,8 +561,7 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
                            "candidates": list(res.candidates)})
             if regroup:
                 w1 = _time.perf_counter()
-                t_lead = max(t_prev, route_from)  # (the leader is at L_now from then on)
-                lead = _Fronts([_Front(flow, grid, tuple(L_now), t_lead, t_next, a * float(speeds[0]),
+                lead = _Fronts([_Front(flow, grid, tuple(L_now), t_prev, t_next, a * float(speeds[0]),
                                        settings, obstacles, spacing) for a in (1.0, *slow)])
 
                 def verified(j, lead=lead, sub=sub, run=run):
@@ -597,9 +587,9 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
                     # planned optimisations: a group cannot wait in front of a passage for ever
                     new = None
                     if res_z.points is not None and n_regroups < n_planned:
-                        try:  # from z, when the leader is there
+                        try:
                             new = plan(flow, grid, start=z, goal=leader_goal, speed=float(speeds[0]),
-                                       t0=float(seg.t[-1]), settings=settings, obstacles=obstacles,
+                                       t0=t_next, settings=settings, obstacles=obstacles,
                                        name="leader", simulate=False)
                         except UnreachableGoal:  # from there, not within the flow's time span
                             events[-1]["leader_goal_unreachable"] = True
@@ -655,7 +645,6 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
                 seg = replace(seg, clearances=check_clearance(seg, obstacles, grid))
             segments[k].append(seg)
             where[k] = np.asarray(seg.xy[-1], dtype=float)
-            ready[k] = float(seg.t[-1])
         if leader_seg is not None:
             # the leader keeps the group: its segment to the chosen point, then a new
             # time-optimal route from there; the optimisations go on at the same interval
@@ -664,7 +653,7 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
             if t_prev > route_from:
                 leader_parts.append(_cut(route_L, route_from, t_prev))
             leader_parts.append(leader_seg)
-            route_L, route_from = new_route, float(leader_seg.t[-1])
+            route_L, route_from = new_route, t_next
             T = T[:k_opt + 1] + _relaid(t_next, route_L.arrival_time, interval)
         P_lead = route_L.position_at(t_next)  # (after a regroup, the new route's start)
         optimisations.append(Optimisation(
