@@ -262,6 +262,8 @@ def test_a_gap_in_a_current_file_is_named_not_filled(tmp_path, capsys):
       "--speed", "[0.2"], "vehicles[0].speed = '[0.2': need a number"),
     (["plan", "--flow", "kinematic-double-gyre", "--start", "0.3,0.3", "--goal", "1.7,0.7",
       "--speed", "0.2", "--flow-set", "A=1e30"], "flow.A = '1e30': beyond ±1e+06"),
+    (["plan", "--flow", "kinematic-double-gyre", "--start", "0.3,0.3", "--goal", "1.7,0.7",
+      "--speed", "0.2", "--domain", "a,b,c,d"], "--domain 'a,b,c,d': need four numbers x0,x1,y0,y1"),
     (["check", "double-gyre-kinematic", "--max-memory", "-1"],
      "planning.max_memory = -1.0: must be greater than 0"),
     (["check", "double-gyre-kinematic", "--set", "domain.cells=[100000,100000]"],

@@ -344,7 +344,12 @@ def _plan(args) -> int:
         if args.cells is not None:
             doc["domain"]["cells"] = _pair(args.cells, "--cells")
         else:
-            side = max(float(x1) - float(x0), float(y1) - float(y0))
+            try:
+                side = max(float(x1) - float(x0), float(y1) - float(y0))
+            except (TypeError, ValueError):
+                from oceanreach.errors import InvalidInput
+
+                raise InvalidInput(f"--domain {args.domain!r}: need four numbers x0,x1,y0,y1") from None
             doc["domain"]["resolution"] = side / 200
     elif flow["kind"] in ("kinematic-double-gyre",):
         doc["domain"] = {"x": [0.0, 2.0], "y": [0.0, 1.0],
