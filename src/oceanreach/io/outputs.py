@@ -184,9 +184,9 @@ def _front_lines(solves, n_fronts: int):
 
 def formations_dataset(groups: Sequence[dict], *, units: dict | None = None, start_date=None):
     """The coordination score γ(t) and the polygon's sides of each formation as a CF-1.8
-    ``xarray.Dataset``: for formation k (from 1), ``fk_gamma(fk_time)``,
-    ``fk_sides(fk_time, fk_side)``; ``groups``: ``{"spec": FormationSpec, "result":
-    FormationResult}``."""
+    ``xarray.Dataset``: for formation k (from 1), ``fk_gamma(fk_time)``, ``fk_sides(fk_side,
+    fk_time)`` (the other dimension left of time, as CF 2.4 recommends); ``groups``:
+    ``{"spec": FormationSpec, "result": FormationResult}``."""
     import xarray as xr
 
     from oceanreach.io.cf import udunits
@@ -199,7 +199,7 @@ def formations_dataset(groups: Sequence[dict], *, units: dict | None = None, sta
                                             {"units": u.get("time", "1"), "long_name": "time"})})
         ds[p + "gamma"] = (p + "time", np.asarray(r.gamma, float),
                            {"long_name": f"coordination score of {name}", "units": "1", "formation": name})
-        ds[p + "sides"] = ((p + "time", p + "side"), np.asarray(r.sides, float),
+        ds[p + "sides"] = ((p + "side", p + "time"), np.asarray(r.sides, float).T,
                            {"long_name": f"sides of the polygon of {name}", "units": u.get("length", "1")})
     return ds
 

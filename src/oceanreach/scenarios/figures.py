@@ -176,8 +176,8 @@ def redraw(folder) -> list[Path]:
                                     fronts=[]) for o in fs["optimisations"]]
             res = SimpleNamespace(leader=members[0], routes=members, optimisations=opts,
                                   t=np.asarray(fds[p + "time"]), gamma=np.asarray(fds[p + "gamma"]),
-                                  sides=np.asarray(fds[p + "sides"]), gamma_mean=fs["gamma_mean"],
-                                  gamma_max=fs["gamma_max"])
+                                  sides=np.asarray(fds[p + "sides"].transpose(p + "time", p + "side")),
+                                  gamma_mean=fs["gamma_mean"], gamma_max=fs["gamma_max"])
             formations.append({"spec": f, "result": res, "routes": members})
     plans = {"aware": aware, "blind": blind, "solves": solves, "formations": formations}
     return draw(folder, problem, plans=plans)
