@@ -4,8 +4,10 @@ coastline, the planner on a lon/lat domain, patrols, formations and lon/lat outp
 import json
 
 import pytest
+import xarray as xr
 
 from oceanreach.cli.main import main
+from support.cf import cf_verdict
 
 COARSE = ["--set", "domain.resolution=15 km",
           "--set", "flow.parameters={resolution: 25000.0, spinup: 172800.0}",
@@ -64,3 +66,6 @@ def test_two_groups_keep_their_triangles(cache, tmp_path):
     assert all(r["on_land_m"] == 0.0 for r in s["geographic"]["routes"])
     assert all("times_go_back_at" not in v["flight"] for v in s["vehicles"])  # every route flown forward
     assert (out / "formation-south.png").exists() and (out / "formation-north.png").exists()
+    with xr.open_dataset(out / "formations.nc", decode_times=False) as ds:
+        assert ds["f1_time"].attrs["calendar"] == "standard" and ds["f1_sides"].dims == ("f1_side", "f1_time")
+    assert cf_verdict(out / "formations.nc") == {"errors": [], "warnings": []}

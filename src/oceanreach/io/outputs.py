@@ -195,8 +195,10 @@ def formations_dataset(groups: Sequence[dict], *, units: dict | None = None, sta
     ds = xr.Dataset(attrs=_attrs("oceanreach formation scores over time"))
     for k, g in enumerate(groups):
         r, p, name = g["result"], f"f{k + 1}_", g["spec"].name
-        ds = ds.assign_coords({p + "time": (p + "time", np.asarray(r.t, float),
-                                            {"units": u.get("time", "1"), "long_name": "time"})})
+        time = {"units": u.get("time", "1"), "long_name": "time"}
+        if "since" in time["units"]:  # dates: the calendar they are counted in (CF 4.4.1)
+            time["calendar"] = "standard"
+        ds = ds.assign_coords({p + "time": (p + "time", np.asarray(r.t, float), time)})
         ds[p + "gamma"] = (p + "time", np.asarray(r.gamma, float),
                            {"long_name": f"coordination score of {name}", "units": "1", "formation": name})
         ds[p + "sides"] = ((p + "side", p + "time"), np.asarray(r.sides, float).T,
