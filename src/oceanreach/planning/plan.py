@@ -161,7 +161,8 @@ def _renumbered(exc: UnreachableGoal, away: list[int]) -> UnreachableGoal:
     # the solve's error with its goals numbered as the caller's (goals at the start left out)
     message = re.sub(r"goals\[(\d+)\]", lambda m: f"goals[{away[int(m.group(1))]}]", str(exc))
     return UnreachableGoal(message, result=exc.result, goals=[away[k] for k in exc.goals],
-                           enclosed=[away[k] for k in exc.enclosed], passage=exc.passage)
+                           enclosed=[away[k] for k in exc.enclosed], passage=exc.passage,
+                           stopped=exc.stopped)
 
 
 def _names(names, n: int) -> list[str]:

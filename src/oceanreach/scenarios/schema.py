@@ -39,8 +39,9 @@ from oceanreach.scenarios.units import LIMITS, NONDIMENSIONAL_LIMIT, plain, quan
 
 __all__ = ["BYTES_PER_CELL", "FLOW_KINDS", "ScenarioError", "Spec", "validate"]
 
-#: the memory a solve takes per cell of its grid, measured: peak resident memory of a run of
-#: double-gyre-kinematic grows from 311 MB at 201 x 101 cells to 455 MB at 801 x 401
+#: the memory a run takes per cell of its grid, measured: peak resident memory of a run of
+#: double-gyre-kinematic (its NetCDF output included) grows from 311 MB at 201 x 101 cells to
+#: 455 MB at 801 x 401; the solve alone takes ``oceanreach.grid.SOLVE_BYTES_PER_CELL``
 BYTES_PER_CELL = 500
 
 
