@@ -513,7 +513,7 @@ def validate(doc: Any, *, source: str = "scenario") -> Spec:
                             f"got {type(doc).__name__}")
     system = doc.get("units", "nondimensional")
     if system not in ("nondimensional", "SI"):
-        raise ScenarioError(f"{source}: units = {_short(system)}: need nondimensional or SI")
+        raise ScenarioError(f"{source}: units = {shown(system)}: need nondimensional or SI")
     domain = doc.get("domain")
     geographic = isinstance(domain, dict) and ("lon" in domain or "lat" in domain)
     try:
@@ -563,13 +563,13 @@ def describe(error: dict, doc) -> str:
         return f"{path}: missing 'kind'; one of {', '.join(tags)}"
     if kind == "union_tag_invalid":
         tags = ", ".join(_expected_tags(error))
-        return f"{path}.kind = {_short(error['input'].get('kind'))}: must be one of {tags}"
+        return f"{path}.kind = {shown(error['input'].get('kind'))}: must be one of {tags}"
     if kind == "extra_forbidden":
         return f"{path}: unknown key"
     value = error.get("input")
     if isinstance(value, dict | list) and kind not in ("too_short", "too_long"):
         return f"{path}: {_lower(msg)}"
-    return f"{path} = {_short(value)}: {_lower(msg)}"
+    return f"{path} = {shown(value)}: {_lower(msg)}"
 
 
 def _expected_tags(error: dict) -> list[str]:
@@ -582,6 +582,3 @@ def _lower(msg: str) -> str:
     msg = msg.replace("Input should be", "must be").replace("Field required", "required")
     return msg[:1].lower() + msg[1:]
 
-
-def _short(value) -> str:
-    return shown(value)
