@@ -1,7 +1,9 @@
 """Model runs cached on disk, keyed by what determines them.
 
-A run is fixed by the configuration (the factory that builds the model), its parameters, the
-end time, the snapshot interval and the version of oceanreach; :func:`cached_run` hashes these,
+A run is fixed by the configuration (the factory that builds the model, and its ``revision``
+attribute where it has one: a configuration whose runs change without a change of parameters,
+its initial state say, raises it), its parameters, the end time, the snapshot interval and the
+version of oceanreach; :func:`cached_run` hashes these,
 returns the stored run when a valid file with that key exists, and otherwise runs the model and
 stores the result (atomically, so an interrupted write leaves nothing behind). A file that cannot
 be read, or whose stored key does not match, is ignored and recomputed.
@@ -82,13 +84,16 @@ def _canonical(value, where: str):
 
 
 def cache_key(model_factory: Callable, params: Mapping, t_end: float, save_every: float | None) -> str:
-    """SHA-256 (hex) of the configuration name, parameters, ``t_end``, ``save_every`` and the
-    oceanreach version."""
+    """SHA-256 (hex) of the configuration name (and revision), parameters, ``t_end``,
+    ``save_every`` and the oceanreach version."""
     from oceanreach import __version__  # the package root imports this module's parents
 
     doc = {"config": _config_name(model_factory), "params": _canonical(dict(params), ""),
            "t_end": _canonical(t_end, ".t_end"), "save_every": _canonical(save_every, ".save_every"),
            "version": __version__}
+    revision = getattr(model_factory, "revision", None)
+    if revision is not None:
+        doc["revision"] = int(revision)
     return hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()
 
 

@@ -35,10 +35,20 @@ ending 4.65 and 2.99 H past the step at t = 10, 5.87 and 5.17 at t = 20); run on
 flow never settles into the steady long/short pair: zones form, split and are shed on both
 walls (the time-dependent regime reported at such Reynolds numbers).
 
-Symmetry breaking. The initial state is the potential flow of the inflow (the projection of
-rest) plus a transverse bump in the conduit,
-``v = perturbation * sin(pi x / l) * sin(pi (y - y_lo) / h)`` for ``0 < x < l``,
-``y_lo < y < y_lo + h`` (``l = 1`` the conduit length), made divergence-free by the projection.
+Symmetry breaking (the paper: "a small initial perturbation on the flow in the narrow conduit
+region"). The initial state is the potential flow of the inflow (the projection of rest) plus
+one eddy in the conduit, the flow of the streamfunction
+``psi = perturbation * (h / pi) * sin^2(pi x / l) * sin^2(pi (y - y_lo) / h)`` for ``0 <= x <= l``,
+``y_lo <= y <= y_lo + h`` (``l = 1`` the conduit's length, ``h = 1/3`` its width, ``y_lo = 1/3``
+its south wall): ``u = dpsi/dy`` is ``perturbation`` faster than the inflow near the south wall
+and as much slower near the north one, ``v = -dpsi/dx`` a third of that, and both vanish on the
+walls and at the conduit's two ends. It is taken on the faces as the discrete curl of psi on the
+cell corners, so its divergence is zero cell by cell and the projection keeps it whole. With
+the default 0.05 (5 % of the inflow) the jet on 660 x 60 cells is 25 % asymmetric at t = 6 and
+73 % at t = 10 (the largest ``|u(x, y) - u(x, 1 - y)|`` over the largest ``|u|`` for
+``1.5 <= x <= 6``, ``validation/strait_symmetry.py``; 4 % and 20 % with the earlier transverse
+bump of the same amplitude, which the projection mostly removed); ``-perturbation`` gives the
+mirror image (to 2e-13) and 0 a flow symmetric to round-off.
 """
 
 from __future__ import annotations
@@ -72,11 +82,11 @@ class StraitSetup:
         Fixed time step (the paper's 2e-3; CFL ``U_max dt (1/dx + 1/dy)`` = 0.36 at n = 60 with
         a jet of speed 1.5).
     perturbation : float
-        Amplitude of the initial transverse bump in the conduit (velocity units; 0 keeps the
-        flow symmetric up to round-off).
+        Amplitude of the initial eddy in the conduit (velocity units, see the module doc; its
+        sign picks the side the jet breaks to, 0 keeps the flow symmetric up to round-off).
     skew : float
         A steady odd tilt of the inflow, ``U (1 + skew sin(2π (y - y_lo) / h))`` (its flux is
-        ``U h`` whatever the skew): a lasting asymmetry, where the initial bump is flushed out.
+        ``U h`` whatever the skew): a lasting asymmetry, where the initial eddy is flushed out.
     spinup : float
         Time run from the initial state before the clock starts: the model's t = 0 is then a
         developed flow (with ``re = 250 / 3``, ``spinup = 100`` starts from the steady long/short
@@ -168,13 +178,17 @@ def strait_grid(setup: StraitSetup) -> Grid:
     return Grid(x=(0.0, setup.length), y=(0.0, 1.0), shape=(nx, ny), land=land)
 
 
-def _initial_v(grid: Grid, setup: StraitSetup) -> np.ndarray:
-    """The transverse bump on the v faces, shape (ny + 1, nx) (see the module doc)."""
+def _initial_faces(grid: Grid, setup: StraitSetup) -> tuple[np.ndarray, np.ndarray]:
+    """The conduit's initial eddy on the u faces (ny, nx + 1) and v faces (ny + 1, nx): the
+    discrete curl of the streamfunction of the module doc on the cell corners, so that its
+    divergence is zero cell by cell and the projection of the initial state keeps it whole."""
     y_lo = (1.0 - setup.conduit_width) / 2
-    X, Y = np.meshgrid(grid.xc, grid.yf)
-    inside = (X < setup.conduit_length) & (Y > y_lo) & (Y < y_lo + setup.conduit_width)
-    bump = np.sin(np.pi * X / setup.conduit_length) * np.sin(np.pi * (Y - y_lo) / setup.conduit_width)
-    return np.where(inside, setup.perturbation * bump, 0.0)
+    h, length = setup.conduit_width, setup.conduit_length
+    X, Y = np.meshgrid(grid.xf, grid.yf)
+    inside = (X <= length) & (Y >= y_lo) & (Y <= y_lo + h)
+    psi = np.where(inside, setup.perturbation * h / np.pi * np.sin(np.pi * X / length) ** 2
+                   * np.sin(np.pi * (Y - y_lo) / h) ** 2, 0.0)
+    return np.diff(psi, axis=0) / grid.dy, -np.diff(psi, axis=1) / grid.dx
 
 
 class StraitModel(OceanModel):
@@ -197,8 +211,9 @@ class StraitModel(OceanModel):
 
         boundaries = Boundaries(west=Boundary(kind="inflow", profile=profile),
                                 east=Boundary(kind="outflow"))
+        u0, v0 = _initial_faces(grid, setup)
         super().__init__(grid=grid, boundaries=boundaries, physics=Physics(re=setup.re / setup.conduit_width),
-                         numerics=Numerics(dt=setup.dt), v=_initial_v(grid, setup))
+                         numerics=Numerics(dt=setup.dt), u=u0, v=v0)
         self.setup = setup
         if setup.spinup > 0:
             super().run(setup.spinup)
@@ -239,6 +254,10 @@ def strait(**overrides) -> StraitModel:
     if unknown:
         raise InvalidInput(f"strait: unknown parameter {unknown[0]!r}; valid: {', '.join(names)}")
     return StraitModel(replace(StraitSetup(), **overrides))
+
+
+#: runs cached before the conduit's eddy (the earlier transverse bump) are not reused
+strait.revision = 2
 
 
 def _crossings(x: np.ndarray, u: np.ndarray) -> list[tuple[float, float]]:

@@ -136,3 +136,13 @@ def test_to_flow_plans_a_route_in_the_cavity(run):
     assert 0.2 < route.duration < 0.4, route.duration
     assert np.hypot(*(route.xy[-1] - (0.7, 0.7))) < 1 / 32
     assert route.miss_distance < 0.05
+
+
+def test_key_covers_a_configurations_revision():
+    def config(**kw):
+        return cavity(**kw)
+
+    key = cache_key(config, PARAMS, T_END, SAVE_EVERY)
+    config.revision = 2  # its runs changed (say, a new initial state) with the same parameters
+    assert cache_key(config, PARAMS, T_END, SAVE_EVERY) != key
+    assert orc.ocean.strait.revision == 2  # the conduit's eddy replaced the transverse bump

@@ -30,9 +30,39 @@ def test_initial_perturbation_breaks_the_mirror_symmetry():
     # the potential flow of the inflow is mirror-symmetric about y = 1/2 to round-off
     assert np.abs(calm.u - calm.u[::-1]).max() < 1e-12
     assert np.abs(calm.v + calm.v[::-1]).max() < 1e-12
-    bumped = strait(n=18).state
-    assert np.abs(bumped.u - bumped.u[::-1]).max() > 1e-3
-    assert np.abs(bumped.v + bumped.v[::-1]).max() > 1e-2  # amplitude 0.05 before projection
+    eddy = strait(n=18)
+    # the eddy is divergence-free as it is, so the projection keeps it whole: u faster on one
+    # side of the conduit by the amplitude 0.05 (its discrete curl on the faces)
+    gap = eddy.state.u - calm.u
+    assert gap.max() == pytest.approx(0.05, rel=0.05) and gap.min() == pytest.approx(-0.05, rel=0.05)
+    assert np.abs(gap[:, 19:]).max() < 1e-3  # in the conduit only (x <= 1: 18 columns)
+
+
+def _asymmetry(model) -> float:
+    # the largest |u(y) - u(1 - y)| over the largest |u| between x = 1.5 and 6
+    u = 0.5 * (model.state.u[:, :-1] + model.state.u[:, 1:])[:, (model.grid.xc >= 1.5) & (model.grid.xc <= 6)]
+    return float(np.abs(u - u[::-1]).max() / np.abs(u).max())
+
+
+def test_the_jet_breaks_to_one_side_and_the_other_sign_is_its_mirror_image():
+    """Re_h = 250 on 198 x 18 cells: unperturbed, the jet stays symmetric to round-off; with the
+    eddy its asymmetry grows (measured 0.196 at t = 6 and 0.538 at t = 10), at t = 6 the first
+    zone on the south wall longer than on the north (2.70 and 1.14 H) and the other way round for
+    the opposite eddy: its flow is the mirror image (measured to 3.3e-13)."""
+    runs = {a: strait(n=18, perturbation=a) for a in (0.05, -0.05, 0.0)}
+    grown = []
+    for t in (6.0, 10.0):
+        for m in runs.values():
+            m.run(t)
+        assert _asymmetry(runs[0.0]) < 1e-10
+        grown.append(_asymmetry(runs[0.05]))
+        if t == 6.0:
+            a, b = reattachment_lengths(runs[0.05]), reattachment_lengths(runs[-0.05])
+            assert a["south"][0][1] > a["north"][0][1] + 1.0
+            assert b["north"][0][1] == pytest.approx(a["south"][0][1], abs=1e-9)
+        up, down = runs[0.05].state.u, runs[-0.05].state.u
+        assert np.abs(up - down[::-1]).max() < 1e-9 * np.abs(up).max()
+    assert 0.1 < grown[0] < grown[1]
 
 
 def test_skewed_inflow_is_odd_and_carries_the_same_flux():
