@@ -6,8 +6,8 @@ field, the offending value and what would be valid.
 
 from __future__ import annotations
 
-__all__ = ["BacktrackFailure", "FlowError", "InvalidInput", "ObstacleViolation", "PlanningError",
-           "UnreachableGoal", "brief", "shown"]
+__all__ = ["BacktrackFailure", "FlowError", "InvalidInput", "ObstacleViolation", "PlacedError",
+           "PlanningError", "UnreachableGoal", "brief", "shown"]
 
 
 def brief(exc: BaseException, most: int = 120) -> str:
@@ -73,13 +73,11 @@ class ObstacleViolation(PlanningError):
         self.route = route
 
 
-class BacktrackFailure(PlanningError):
-    """Backtracking lost the front: the route's point at the start front's time is not on that
-    front (a failure of the solve, never returned as a result).
-
-    The message is ``why`` with its places ``{0}``, ``{1}``, ... (``points``, in the grid's
-    units) and its time ``{t}`` written in: :meth:`restated` writes them in a caller's units
-    (lon/lat and dates in a geographic run); ``route`` names the route.
+class PlacedError(PlanningError):
+    """An error at places and a time of the solve's grid: the message is ``why`` with its places
+    ``{0}``, ``{1}``, ... (``points``, in the grid's units) and its time ``{t}`` written in;
+    :meth:`restated` writes them in a caller's units (lon/lat and dates in a geographic run);
+    ``route`` names the route, if any.
     """
 
     def __init__(self, why: str, *, route: str | None = None, points=(), t: float | None = None,
@@ -96,13 +94,18 @@ class BacktrackFailure(PlanningError):
         text = self.why.format(*places, t=when)
         return text if self.route is None else f"route {self.route!r}: {text}"
 
-    def named(self, route: str) -> BacktrackFailure:
+    def named(self, route: str) -> PlacedError:
         """The same failure, of the route ``route``."""
-        return BacktrackFailure(self.why, route=route, points=self.points, t=self.t,
-                                position=self._position, time=self._time)
+        return type(self)(self.why, route=route, points=self.points, t=self.t,
+                          position=self._position, time=self._time)
 
-    def restated(self, position, time) -> BacktrackFailure:
+    def restated(self, position, time) -> PlacedError:
         """The same failure with places written by ``position(x, y)`` and the time by
         ``time(t)``."""
-        return BacktrackFailure(self.why, route=self.route, points=self.points, t=self.t,
-                                position=position, time=time)
+        return type(self)(self.why, route=self.route, points=self.points, t=self.t,
+                          position=position, time=time)
+
+
+class BacktrackFailure(PlacedError):
+    """Backtracking lost the front: the route's point at the start front's time is not on that
+    front (a failure of the solve, never returned as a result). A :class:`PlacedError`."""

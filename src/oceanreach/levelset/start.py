@@ -20,7 +20,7 @@ import numba as nb
 import numpy as np
 
 from oceanreach.coast import clear_one, edge_distance, first_crossing, on_land_one
-from oceanreach.errors import FlowError, PlanningError
+from oceanreach.errors import FlowError, PlacedError
 from oceanreach.flows.base import Flow
 from oceanreach.grid import Grid
 from oceanreach.levelset.kernels import FASTMATH
@@ -133,8 +133,11 @@ class StartFront:
         return self.times.copy(), xy, np.arctan2(p[:, 1], p[:, 0])
 
 
-#: a front that folds is halved down to this fraction of two cells' travel (an eighth of a cell)
-SMALLEST_FOLDED = 1.0 / 16.0
+#: a front that folds is halved down to this fraction of two cells' travel (1/512 of a cell: a
+#: start tens of metres off a coast on a 3 km grid, in a current faster than the vehicle towards
+#: the coast, has a front that folds at an eighth of a cell, where the rays that reach the coast
+#: stop and their chord crosses the others)
+SMALLEST_FOLDED = 1.0 / 1024.0
 
 _OFFSETS = np.array([[0.0, 0.0], [1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]])
 
@@ -307,7 +310,7 @@ def start_front(flow: Flow, grid: Grid, start, speed: float, t0: float, radius: 
     then the exact set where the coast is straight at that scale (the walls only clip it), and
     land cells never take values from it. Only a front that still folds at two cells (a start
     on a coast's corner in a sheared current: the rays that reach the coast stop there and
-    their chord crosses the others) is halved further, to an eighth of a cell at the least;
+    their chord crosses the others) is halved further, to 1/512 of a cell at the least;
     arrival times near such a start are then accurate to about a cell.
 
     ``shrink=False`` asks for the front of the full ``radius`` only: None when it folds, touches
@@ -341,10 +344,10 @@ def start_front(flow: Flow, grid: Grid, start, speed: float, t0: float, radius: 
             if not shrink:
                 return None
             if tau <= SMALLEST_FOLDED * smallest * (1 + 1e-9):
-                raise PlanningError(
-                    f"the start front from ({start[0]:g}, {start[1]:g}) folds even at "
-                    f"{2 * SMALLEST_FOLDED:g} of a cell: the current's gradient (or a corner of the "
-                    "coast at the start) is unresolved by the grid there; refine the grid")
+                raise PlacedError(
+                    f"the start front from {{0}} at {{t}} folds even at 1/{0.5 / SMALLEST_FOLDED:g} of "
+                    "a cell: the current's gradient (or a corner of the coast at the start) is "
+                    "unresolved by the grid there; refine the grid", points=[start], t=t0)
             tau = max(0.5 * tau, smallest) if tau > smallest * (1 + 1e-9) else 0.5 * tau
             continue
         lo = np.array([grid.x[0], grid.y[0]]) + 1.5 * h

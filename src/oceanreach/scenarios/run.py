@@ -31,7 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
-from oceanreach.errors import BacktrackFailure, UnreachableGoal
+from oceanreach.errors import PlacedError, UnreachableGoal
 from oceanreach.io.outputs import (
     formations_dataset,
     reach_dataset,
@@ -97,7 +97,7 @@ def run(spec: S.Spec, out, *, doc: dict | None = None, base: Path | None = None,
     problem = build(spec, base=base, progress=report)
     try:
         plans = _plan(problem, report)
-    except BacktrackFailure as exc:
+    except PlacedError as exc:  # (a failed backtracking, a folded start front, ...)
         if problem.geo is None:
             raise
         raise _in_lonlat(exc, problem.geo) from None
@@ -142,9 +142,10 @@ def _unreached(problem: Problem, vs: list, who: str, exc: UnreachableGoal) -> st
     return (", ".join(goal(k) for k in exc.goals) + f": not reached{when}; a later t_max, a "
             "faster vehicle or currents that last longer may reach it")
 
-def _in_lonlat(exc: BacktrackFailure, geo) -> BacktrackFailure:
-    """A failure of the backtracking in a geographic run's units: places in lon/lat, times as
-    dates."""
+def _in_lonlat(exc: PlacedError, geo) -> PlacedError:
+    """An error at places of the grid (a failure of the backtracking, a start front that folds,
+    a formation without a feasible pattern) in a geographic run's units: places in lon/lat,
+    times as dates."""
     from oceanreach.geo import format_position
 
     def position(x, y):
