@@ -343,3 +343,29 @@ def test_a_backtracking_failure_is_said_in_lon_lat_and_dates(tmp_path, capsys, m
     err = capsys.readouterr().err
     assert err == ("oceanreach: failed: route 'glider': walked back to 13°00.0'N 131°00.0'E at "
                    "2026-02-06T00:30Z: lost\n"), err
+
+
+def test_a_start_front_or_formation_failure_is_said_in_lon_lat_and_dates(tmp_path, capsys, monkeypatch):
+    """Any error at places of the grid (a start front that folds, a formation with no feasible
+    pattern), not only a backtracking failure: exit 2 (the input's), in lon/lat and dates."""
+    import sys
+
+    import yaml
+
+    from oceanreach.errors import PlacedError
+    from oceanreach.formation import FormationInfeasible
+
+    problem = build(validate(OPEN_SEA), base=tmp_path)
+    x, y = problem.geo.projection.forward(131.0, 13.0)
+    path = tmp_path / "open-sea.yaml"
+    path.write_text(yaml.safe_dump(OPEN_SEA), encoding="utf-8")
+    for k, error in enumerate((PlacedError("the start front from {0} at {t} folds", points=[(x, y)], t=1800.0),
+                               FormationInfeasible("at {t} (leader at {0}) no reachable points",
+                                                   points=[(x, y)], t=1800.0))):
+        def failing(problem, report, error=error):
+            raise error
+
+        monkeypatch.setattr(sys.modules["oceanreach.scenarios.run"], "_plan", failing)
+        assert main(["run", str(path), "--out", str(tmp_path / f"out{k}"), "--quiet"]) == 2
+        err = capsys.readouterr().err
+        assert "13°00.0'N 131°00.0'E" in err and "2026-02-05T00:30Z" in err, err
