@@ -30,10 +30,10 @@ instead (``Re_h = 83``, ``Re_Fearn = 62.5``; ``re=250 / 3``) the asymmetry grows
 flow settles into one long and one short zone: 3.42 and 1.23 H past the step at t = 100-120 on
 660 x 60 (3.35 and 1.23 at t = 80; 330 x 30 gives 3.32 and 1.22 at t = 80).
 Measured (``validation/strait_expansion.py``, 660 x 60): with the default perturbation the
-recirculation zones on the two walls are mildly unequal in the planning window (first zones
-ending 4.65 and 2.99 H past the step at t = 10, 5.87 and 5.17 at t = 20); run on to t = 120 the
-flow never settles into the steady long/short pair: zones form, split and are shed on both
-walls (the time-dependent regime reported at such Reynolds numbers).
+first recirculation zones on the south and north walls end 2.95 and 1.15 H past the step at
+t = 6, 2.94 and 2.25 at t = 10, 4.76 and 5.10 at t = 20; from t = 60 to 120 the north wall's
+stays at 1.57 while the south wall's grows from 2.86 to 5.33 (a long second zone on the north
+wall reaching the outflow): one long and one short zone.
 
 Symmetry breaking (the paper: "a small initial perturbation on the flow in the narrow conduit
 region"). The initial state is the potential flow of the inflow (the projection of rest) plus
