@@ -289,8 +289,24 @@ def _print_summary(summary: dict) -> None:
         print(f"  formation {f['name']}: γ mean {f['gamma_mean']:.3f}, max {f['gamma_max']:.3f}; sides "
               f"{f['side_min'] / km:.3g}–{f['side_max'] / km:.3g}{' km' if geo else ''}; "
               f"{len(f['infeasible'])} infeasible optimisations")
+        short = f.get("short_of_their_points", [])
+        if short:
+            worst = max(short, key=lambda c: c["short_of_point"])
+            print(f"  formation {f['name']}: {len(short)} segments end short of the points the "
+                  f"fronts chose (by up to {worst['short_of_point'] / km:.3g}{' km' if geo else ''}, "
+                  f"{worst['vehicle']} at {_place(worst)}): the fronts there are faster than the "
+                  "vehicles fly; refine the grid")
     if summary.get("unreached"):
         print(f"  not reached: {', '.join(summary['unreached'])}")
+
+
+def _place(entry: dict) -> str:
+    """Where a summary entry is: lon/lat in a geographic run, else its grid coordinates."""
+    from oceanreach.geo import format_position
+
+    if "lonlat" in entry:
+        return format_position(*entry["lonlat"])
+    return f"({entry['at'][0]:g}, {entry['at'][1]:g})"
 
 
 def _value(text: str, option: str):

@@ -33,14 +33,14 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from oceanreach.errors import BacktrackFailure, InvalidInput, PlanningError, UnreachableGoal
+from oceanreach.errors import BacktrackFailure, FlowError, InvalidInput, PlacedError, UnreachableGoal
 from oceanreach.formation.scores import RegularPolygon
 from oceanreach.formation.search import search, search_centre, search_regular
 from oceanreach.formation.tracks import disc_tracks, field_tracks
 from oceanreach.grid import Grid
 from oceanreach.levelset.solver import check_flow_and_grid, reach, resolve_settings
 from oceanreach.levelset.start import StartFront, _rays, start_front
-from oceanreach.planning.backtrack import backtrack, first_arrival
+from oceanreach.planning.backtrack import HELD, backtrack, first_arrival
 from oceanreach.planning.plan import check_clearance, plan
 from oceanreach.planning.route import Route
 
@@ -51,7 +51,7 @@ VERIFY = 8
 __all__ = ["FormationInfeasible", "FormationResult", "Optimisation", "plan_formation"]
 
 
-class FormationInfeasible(PlanningError):
+class FormationInfeasible(PlacedError):
     """No combination of reachable points satisfies the distance bounds (Remark 8)."""
 
 
@@ -140,6 +140,22 @@ class FormationResult:
                 ("leader's arrival", f"{self.leader.arrival_time:.6g}"), ("events", len(self.events))]
         return table("FormationResult", rows)
 
+    @property
+    def short(self) -> list:
+        """The segments that end short of the point the search chose, where the level set's
+        front reached it sooner than the vehicle flying its segment does (a passage the grid
+        resolves too coarsely for the group's fronts): one dict per segment, its vehicle, the
+        time it ends, how much later it would reach the point and how far short of it it is."""
+        out = []
+        for r in self.routes:
+            for seg in r.info.get("segments", ()):
+                if "late_at_point" in seg.info:
+                    out.append({"vehicle": r.name, "t": float(seg.arrival_time),
+                                "at": [float(v) for v in seg.xy[-1]],
+                                "late_s": seg.info["late_at_point"],
+                                "short_of_point": seg.info["short_of_point"]})
+        return out
+
     def summary(self) -> dict:
         return {
             "gamma_mean": self.gamma_mean, "gamma_max": self.gamma_max,
@@ -147,7 +163,7 @@ class FormationResult:
             "side_max": float(self.sides.max()),
             "optimisation_times": [o.t for o in self.optimisations],
             "optimisations": [o.summary() for o in self.optimisations],
-            "infeasible": self.events, "wall_s": self.wall_s,
+            "infeasible": self.events, "short_of_their_points": self.short, "wall_s": self.wall_s,
         }
 
 
@@ -209,6 +225,10 @@ def _in_sight_of_the_front(grid, arrival: np.ndarray, pts: np.ndarray) -> np.nda
     return _sees(grid, arrival, pts, reached=True)
 
 
+#: initial headings of a vehicle's flights (:meth:`_Front.flights`)
+RAYS = 512
+
+
 class _Front:
     """A follower's short-term front from ``y`` at ``t0`` to ``t1`` and its optimal segments."""
 
@@ -258,6 +278,33 @@ class _Front:
             pts = pts[_in_sight_of_the_front(sub, self.result.arrival, pts)]
         self.points = pts
 
+    @classmethod
+    def flights(cls, flow, grid, y, t0, t1, speed, settings, obstacles) -> _Front:
+        """The vehicle's flights from ``y`` at its speed over ``[t0, t1]`` along the
+        characteristics (Eq. 3's rays, ``RAYS`` initial headings), their end points the
+        candidates: where a tidal passage a few cells wide lets the level set's front run ahead
+        of what a vehicle can fly, so that no segment backtracked to its points can be flown,
+        these are points the vehicle does reach at ``t1``, each by its ray (optimal up to the
+        first caustic, a flight at its speed in any case). Rays that reach the coast, or come
+        within the obstacles' margin, are no candidates."""
+        self = cls.__new__(cls)
+        self.t0, self.t1, self.exact = t0, t1, True
+        h = min(grid.dx, grid.dy)
+        vmax = flow.max_speed(t0, t1)
+        vmax = 0.0 if vmax is None else float(vmax)
+        # steps of at most half a cell (the coast is checked on each step)
+        n = max(24, int(np.ceil((speed + vmax) * (t1 - t0) / (0.5 * h))))
+        times, xs, ps = _rays(flow, y, t0, t1 - t0, speed, RAYS, n, 1e-3 * h, grid)
+        self.disc = StartFront(start=tuple(map(float, y)), t0=t0, tau=t1 - t0, speed=speed,
+                               times=times, xs=xs, ps=ps)
+        keep = ~self.disc.stopped & ~grid.dry(xs[-1, :, 0], xs[-1, :, 1])
+        margin = settings.obstacle_margin * max(grid.dx, grid.dy)
+        for ob in obstacles:
+            tt = np.broadcast_to(times[:, None], xs.shape[:2])
+            keep &= np.min(ob.signed_distance(xs[..., 0], xs[..., 1], tt), axis=0) > margin
+        self.points = xs[-1][keep]
+        return self
+
     def _wet_rays(self, grid, pts: np.ndarray) -> np.ndarray:
         # on an exact front a point between a ray stopped by a coast and a free one is reached
         # by neither: its interpolated ray would cut the corner of the land
@@ -286,8 +333,37 @@ class _Front:
         behind = not _sees(grid, self.result.arrival, np.asarray(z, dtype=float)[None], reached=False)[0]
         t = t if behind and np.isfinite(t) and t < self.t1 - cell / self.result.speed else self.t1
         # (on the kept level sets only among obstacles: here they were kept for the contour)
-        return backtrack(self.result, tuple(map(float, z)), t, name=name, arrive_at=self.t1,
-                         levels=bool(self.result.obstacles))
+        seg = backtrack(self.result, tuple(map(float, z)), t, name=name, arrive_at=self.t1,
+                        levels=bool(self.result.obstacles))
+        return _on_time(seg, self.t1, min(grid.dx, grid.dy))
+
+
+def _on_time(seg: Route, t1: float, cell: float) -> Route:
+    """``seg`` as the vehicle flies it up to ``t1``, when the group is to be together.
+
+    A point of a level-set front (the zero contour at ``t1``) is reached by the front a little
+    sooner than by the vehicle flying its backtracked polyline at its speed through the current:
+    in open water by the front's truncation error, along a coast by up to a cell of travel. The
+    vehicle is then short of the point at ``t1``, and the segment ends where it is (the next one
+    starts there and then). A point it reaches more than a cell's travel (``cell`` / speed)
+    later is not on its front: the level set ran ahead of what a vehicle can fly there (in a
+    tidal passage a few cells wide, where a vehicle that is late misses the tide), and a segment
+    the vehicle could only hold faster than its speed is no segment either."""
+    if seg.speeds is not None and np.max(seg.speeds) > seg.speed * (1.0 + HELD):
+        k = int(np.argmax(seg.speeds))
+        raise BacktrackFailure(
+            f"the segment needs {seg.speeds[k] / seg.speed:.3g} × the vehicle's speed through the "
+            "water from {0} at {t}", route=seg.name, points=[seg.xy[k]], t=float(seg.t[k]))
+    late = seg.arrival_time - t1
+    if late <= 1e-9 * (t1 - seg.t0):
+        return seg
+    if late > cell / seg.speed:
+        raise BacktrackFailure(
+            f"flown at its speed, the segment to {{0}} arrives {late:.3g} after {{t}}, when the "
+            "front reached it: more than a cell's travel", route=seg.name, points=[seg.xy[-1]], t=t1)
+    short = _cut(seg, seg.t0, t1)
+    gap = float(np.hypot(*(np.asarray(seg.xy[-1]) - short.xy[-1])))
+    return replace(short, info={**seg.info, "late_at_point": float(late), "short_of_point": gap})
 
 
 class _Fronts:
@@ -458,6 +534,8 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
         leader = plan(flow, grid, start=leader_start, goal=leader_goal, speed=float(speeds[0]),
                       t0=t0, settings=settings, obstacles=obstacles, name="leader", simulate=False)
     T = list(_times(float(t0), leader.arrival_time, N, times))
+    t_span = float(flow.time_span()[1])  # (a trap is looked for up to the next time, within it)
+    land = grid.land is not None and bool(np.any(grid.land))  # (flights: where fronts meet a coast)
     interval = (T[-1] - float(t0)) / len(T)  # the optimisation interval kept after a regroup
     regroup = regroup and reference == "leader"
     n_planned, n_regroups = len(T), 0
@@ -513,9 +591,13 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
             i = int(np.flatnonzero((ends == z).all(axis=1))[0])
             if (k, i) not in segs:
                 try:
-                    segs[(k, i)] = fronts[k].segment(i, z, name=f"follower-{k + 1}")
+                    seg = fronts[k].segment(i, z, name=f"follower-{k + 1}")
                 except BacktrackFailure:  # no segment to it the follower can fly
-                    segs[(k, i)] = None
+                    seg = None
+                if seg is not None and k_opt + 1 < len(T) and not _free(
+                        flow, grid, seg.xy[-1], t_next, min(float(T[k_opt + 1]), t_span), speeds[k + 1]):
+                    seg = None  # a trap: from there, the current puts it ashore
+                segs[(k, i)] = seg
             return i, segs[(k, i)]
 
         def run(lo, hi, L=L, L_track=L_track, fronts=fronts, tracks=tracks, keep=keep, tie=tie,
@@ -541,7 +623,7 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
                         pos = np.full_like(tracks[k][i], np.nan)
                     else:
                         pos = seg.position_at(sub)
-                        pos[-1] = tracks[k][i, -1]  # (the point itself)
+                        pos[-1] = seg.xy[-1]  # (the point, or where the vehicle is short of it)
                     true.append((i, pos))
                 if _within(np.stack([L_track, *(p for _, p in true)], axis=1), lo, hi):
                     return res
@@ -559,7 +641,21 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
             events.append({"t": t_next, "leader": [float(L[0]), float(L[1])],
                            "d_min": d_min, "d_max": d_max,
                            "candidates": list(res.candidates)})
-            if regroup:
+            if land:
+                # the followers' flights too (the rays: points each reaches at t_next, where
+                # the level set's points are ones the vehicle reaches only later), and the
+                # search again (the fronts' own points keep their indices)
+                for k in range(len(fronts)):
+                    more = _Front.flights(flow, grid, tuple(where[k]), t_prev, t_next,
+                                          float(speeds[k + 1]), settings, obstacles)
+                    n_old = len(fronts[k].points)
+                    fronts[k] = _Fronts([*(f for f in fronts[k].fronts if len(f.points)), more])
+                    if tracks is not None:
+                        tracks[k] = np.concatenate(
+                            [tracks[k][:n_old], np.full((len(more.points), sub.size, 2), np.nan)])
+                res = run(lo, hi)
+                events[-1]["flights"] = res.points is not None
+            if regroup and res.points is None:
                 w1 = _time.perf_counter()
                 lead = _Fronts([_Front(flow, grid, tuple(L_now), t_prev, t_next, a * float(speeds[0]),
                                        settings, obstacles, spacing) for a in (1.0, *slow)])
@@ -606,41 +702,23 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
                 fronts_wall += _time.perf_counter() - w1
             if res.points is None and fallback == "error":
                 raise FormationInfeasible(
-                    f"at t = {t_next:g} (leader at ({L[0]:g}, {L[1]:g})) no reachable points keep "
-                    f"every pair of vehicles within [{d_min:g}, {d_max:g}] (candidates per follower "
+                    f"at {{t}} (leader at {{0}}) no reachable points keep every pair of vehicles "
+                    f"within [{d_min:g}, {d_max:g}] (candidates per follower "
                     f"{list(res.candidates)}); widen the bounds, slow a follower, or use "
-                    "fallback='relax'")
+                    "fallback='relax'", points=[L], t=t_next)
             if res.points is None:
-                # the least relaxation that is feasible: a quarter at a time, then bisected to
-                # a 32nd of that step, so that a group that had to spread spreads no more than
-                # it must (and can close up again)
-                def bounds(x):
-                    return d_min * 0.8 ** x, d_max * 1.25 ** x
-
-                for k in range(1, 41):
-                    res = run(*bounds(k))
-                    if res.points is not None:
-                        a, b = k - 1.0, float(k)
-                        for _ in range(5):
-                            res_m = run(*bounds(0.5 * (a + b)))
-                            if res_m.points is not None:
-                                b, res = 0.5 * (a + b), res_m
-                            else:
-                                a = 0.5 * (a + b)
-                        lo, hi, relaxed = *bounds(b), True
-                        break
-                if res.points is None:
-                    lo, hi = 0.0, np.inf
-                    res = run(lo, hi)
-                if res.points is None:
-                    raise FormationInfeasible(f"at t = {t_next:g} a follower's front is empty")
+                got = _least_relaxation(run, d_min, d_max)
+                if got is None:
+                    raise FormationInfeasible("at {t} a follower's front is empty", t=t_next)
+                res, lo, hi = got
+                relaxed = True
                 events[-1].update({"relaxed_d_min": lo, "relaxed_d_max": hi})
         for k in range(len(fronts)):
             seg = segment_of(k, res.points[k])[1]
             if seg is None:
                 raise FormationInfeasible(
-                    f"at t = {t_next:g} follower-{k + 1} has no segment it can fly to the point "
-                    f"chosen for it, ({res.points[k][0]:g}, {res.points[k][1]:g}): refine the grid")
+                    "at {t} no segment it can fly reaches the point chosen for it, {0}: refine "
+                    "the grid", route=f"follower-{k + 1}", points=[res.points[k]], t=t_next)
             if obstacles:  # every segment is checked against every obstacle (loudly)
                 seg = replace(seg, clearances=check_clearance(seg, obstacles, grid))
             segments[k].append(seg)
@@ -657,7 +735,7 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
             T = T[:k_opt + 1] + _relaid(t_next, route_L.arrival_time, interval)
         P_lead = route_L.position_at(t_next)  # (after a regroup, the new route's start)
         optimisations.append(Optimisation(
-            t=t_next, leader=(float(P_lead[0]), float(P_lead[1])), points=res.points,
+            t=t_next, leader=(float(P_lead[0]), float(P_lead[1])), points=np.array(where),
             score=res.score, candidates=res.candidates, combinations=res.combinations,
             feasible=res.feasible, wall_s=res.wall_s, fronts_wall_s=fronts_wall,
             exact_fronts=sum(f.exact for f in fronts), d_min=lo, d_max=hi, relaxed=relaxed,
@@ -694,6 +772,47 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
     return FormationResult(leader=leader, followers=routes, optimisations=optimisations, score=score,
                            t=ts, gamma=gamma, sides=sides, events=events,
                            wall_s=_time.perf_counter() - wall0)
+
+
+def _free(flow, grid, y, t0: float, t1: float, speed: float, rays: int = 64) -> bool:
+    """Whether a vehicle at ``y`` at ``t0`` has a flight at its speed (a ray, one of ``rays``
+    initial headings) that keeps off the coast until ``t1``: a point a current faster than the
+    vehicle sets on a coast is no place for it to be (from there, every way leads ashore)."""
+    if grid.land is None or not t1 > t0:
+        return True
+    h = min(grid.dx, grid.dy)
+    vmax = flow.max_speed(t0, t1)
+    vmax = 0.0 if vmax is None else float(vmax)
+    n = max(24, int(np.ceil((speed + vmax) * (t1 - t0) / (0.5 * h))))
+    try:
+        _, xs, _ = _rays(flow, tuple(map(float, y)), t0, t1 - t0, float(speed), rays, n, 1e-3 * h, grid)
+    except FlowError:  # (rays that leave the currents: not a coast that stops them)
+        return True
+    return not bool(np.all(xs[-1] == xs[-2], axis=1).all())
+
+
+def _least_relaxation(run, d_min: float, d_max: float):
+    """The search at the least relaxation of the bounds that is feasible: ``(res, lo, hi)``, or
+    None. A quarter at a time (d_min × 0.8^x, d_max × 1.25^x), then bisected to a 32nd of that
+    step, so that a group that had to spread spreads no more than it must (and can close up
+    again); at last without bounds."""
+
+    def bounds(x):
+        return d_min * 0.8 ** x, d_max * 1.25 ** x
+
+    for k in range(1, 41):
+        res = run(*bounds(k))
+        if res.points is not None:
+            a, b = k - 1.0, float(k)
+            for _ in range(5):
+                res_m = run(*bounds(0.5 * (a + b)))
+                if res_m.points is not None:
+                    b, res = 0.5 * (a + b), res_m
+                else:
+                    a = 0.5 * (a + b)
+            return (res, *bounds(b))
+    res = run(0.0, np.inf)
+    return None if res.points is None else (res, 0.0, np.inf)
 
 
 def _within(P: np.ndarray, lo: float, hi: float) -> bool:

@@ -297,6 +297,8 @@ def _write(problem: Problem, plans: dict, stage: Path, doc, report, base=None) -
         extra["formations"] = [{"name": g["spec"].name, "vehicles": [r.name for r in g["routes"]],
                                 **g["result"].summary(), "baseline": g["baseline"]}
                                for g in plans["formations"]]
+        for f, g in zip(extra["formations"], plans["formations"], strict=True):
+            f["short_of_their_points"] = _short(g, problem.geo)
     flow_info = {"kind": spec.flow.kind}
     ds = problem.dataset
     if ds is not None and "cache_key" in ds.attrs:
@@ -336,6 +338,20 @@ def _write_netcdf(stage: Path, plans: dict, spec: S.Spec, u: dict, geo) -> None:
         write_netcdf(formations_dataset(plans["formations"], units=u,
                                         start_date=geo.start_date if geo else None),
                      stage / "formations.nc")
+
+
+def _short(group: dict, geo) -> list:
+    """The formation's segments that end short of their points, named as the scenario names the
+    vehicles, their places also in lon/lat in a geographic run."""
+    names = {r.name: named.name for r, named in zip(group["result"].routes, group["routes"], strict=True)}
+    out = []
+    for c in group["result"].short:
+        c = {**c, "vehicle": names[c["vehicle"]]}
+        if geo is not None:
+            lon, lat = geo.projection.inverse(*c["at"])
+            c["lonlat"] = [float(lon), float(lat)]
+        out.append(c)
+    return out
 
 
 def _absolute(doc: dict, base) -> dict:

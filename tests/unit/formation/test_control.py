@@ -1,5 +1,7 @@
 """Algorithm 1 end to end on problems with known answers."""
 
+import itertools
+
 import numpy as np
 import pytest
 
@@ -159,6 +161,36 @@ def test_a_narrow_passage_is_detected():
         assert o.relaxed or (0.06 - 1e-12 <= min(d) and max(d) <= 0.085 + 1e-12)
     for r in g.routes:  # the group still goes through, in water
         assert all(grid.is_water(x, y) for x, y in r.xy)
+
+
+@pytest.mark.parametrize("u, v, cut", [(0.0, 0.0, False), (0.0, 0.7, True)])
+def test_every_formation_route_is_flown_at_its_speed_through_a_narrow_passage(u, v, cut):
+    """The passage of the test above, in still water and in a current across it (0.7 F),
+    regrouping and relaxing: every route's times go forward, each segment ends where and when
+    the next begins, and flown at its speed through the current every stretch of a cell needs
+    at most F through the water (measured: 1 + 3.4e-14). Across the current the level set's
+    front runs ahead of the vehicle along the channel's walls: 7 segments reach their points
+    0.4–6.7 % of the interval later than the front did, and end where the vehicle is at the
+    interval's end (they once arrived after the next segment had started)."""
+    from oceanreach.planning.fly import flight_check
+
+    grid = GRID.with_land(lambda X, Y: (X > 0.35) & (X < 0.65) & (np.abs(Y - 0.5) > 0.02))
+    flow = orc.flows.Uniform(u=u, v=v)
+    g = plan_formation(flow, grid, leader_start=(0.2, 0.5), leader_goal=(0.8, 0.5),
+                       followers=[(0.14, 0.5 - 0.03), (0.14, 0.5 + 0.03)], speed=1.0, N=10,
+                       d_min=0.06, d_max=0.085, along=8, regroup=True)
+    for r in g.routes:
+        assert np.all(np.diff(r.t) > 0), r.name
+        assert flight_check(r, flow, H)["max_speed_ratio"] <= 1.0 + 1e-9, r.name
+    late = 0
+    for r in g.followers:
+        segs = r.info["segments"]
+        late += sum("late_at_point" in seg.info for seg in segs)
+        for a, b in itertools.pairwise(segs):
+            assert a.arrival_time <= b.t0 and np.array_equal(a.xy[-1], b.xy[0])
+    assert (late > 0) == cut
+    assert len(g.short) == late and len(g.summary()["short_of_their_points"]) == late
+    assert all(0 < c["short_of_point"] < 2 * H and c["late_s"] > 0 for c in g.short)
 
 
 def test_obstacles_apply_to_every_front():
@@ -352,3 +384,28 @@ def test_a_regroup_takes_the_best_leader_point_that_its_own_segment_confirms():
     asked.clear()
     assert _regroup(run, lead, None, (0.0, 0.0), 0.0, 1.0, 10.0, lambda j: asked.append(j)) is None
     assert asked == [1, 2, 0]  # every feasible point refused: no regroup
+
+
+def test_flights_are_flown_at_the_speed_and_stay_off_the_coast():
+    """A vehicle's flights (the fallback where no segment to its front's points can be flown)
+    in a sheared current beside an island: every candidate is the end of a ray that stays in the
+    water, and its segment, flown at the vehicle's speed, implies at most F through the water
+    (measured: 1 + 9.5e-15; 205 of the 512 rays reach the island) and ends at the
+    interval's end at the candidate itself."""
+    from oceanreach.formation.control import _Front
+    from oceanreach.levelset.settings import Settings
+    from oceanreach.planning.fly import implied_speed_ratio
+
+    land = np.zeros((128, 128), dtype=bool)
+    land[60:68, 40:48] = True  # a square island east of the start
+    grid = orc.Grid(x=(0, 1), y=(0, 1), shape=(128, 128), land=land)
+    flow = orc.flows.FunctionFlow(lambda x, y, t: (1.5 + 4.0 * (y - 0.5), 0.0 * x), max_speed=3.5)
+    f = _Front.flights(flow, grid, (0.3, 0.5), 0.0, 0.01, 20.0, Settings(), ())
+    assert f.exact and 250 < len(f.points) < 512  # the rays that reach the island are dropped
+    assert not grid.dry(f.points[:, 0], f.points[:, 1]).any()
+    for j in range(0, len(f.points), 97):
+        seg = f.segment(f.points[j], "follower")
+        assert seg.arrival_time == 0.01
+        np.testing.assert_array_equal(seg.xy[-1], f.points[j])
+        assert not grid.dry(seg.xy[:, 0], seg.xy[:, 1]).any()
+        assert implied_speed_ratio(seg.t, seg.xy, flow, 20.0, H) <= 1.0 + 1e-9
