@@ -709,7 +709,24 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
             if res.points is None:
                 got = _least_relaxation(run, d_min, d_max)
                 if got is None:
-                    raise FormationInfeasible("at {t} a follower's front is empty", t=t_next)
+                    # a follower none of whose candidates the search tried has a segment it can
+                    # fly: its candidates one by one, nearest the leader first, until one has
+                    # (then the search can use it)
+                    if tracks is not None:
+                        ensure(L_track[-1], np.inf)
+                    for k in range(len(fronts)):
+                        if not any(seg is not None for (q, _), seg in segs.items() if q == k):
+                            ends = fronts[k].points if tracks is None else tracks[k][:, -1]
+                            near = np.hypot(ends[:, 0] - L[0], ends[:, 1] - L[1])
+                            for i in np.argsort(np.where(np.isfinite(near), near, np.inf), kind="stable"):
+                                if not np.isfinite(near[i]) or segment_of(k, ends[i])[1] is not None:
+                                    break
+                    got = _least_relaxation(run, d_min, d_max)
+                if got is None:
+                    raise FormationInfeasible(
+                        "at {t} a follower has no segment it can fly to any point of its fronts, nor "
+                        "a flight that keeps off the coast (the current sets it ashore): refine "
+                        "the grid", t=t_next)
                 res, lo, hi = got
                 relaxed = True
                 events[-1].update({"relaxed_d_min": lo, "relaxed_d_max": hi})

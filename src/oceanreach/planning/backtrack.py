@@ -417,6 +417,13 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
                 "currents it cannot hold against: refine the grid", route=name, points=[xy[k]],
                 t=times[k])
         t, xy, heading, speeds = best
+        if grid.has_land and len(xy) > 1:
+            wet = coast.clear(xy[:-1], xy[1:])
+            if not wet.all():  # (a start front's rays blended across a headland thinner than them)
+                k = int(np.argmin(wet))
+                raise BacktrackFailure(
+                    "the route's stretch from {0} at {t} crosses the coast: refine the grid",
+                    route=name, points=[xy[k]], t=float(t[k]))
         if speeds is not None and np.all(speeds == F):
             speeds = None
         return Route(t=t, xy=xy, heading=heading, speed=F, speeds=speeds, start=tuple(result.start),
