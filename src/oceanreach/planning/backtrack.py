@@ -419,7 +419,7 @@ def backtrack(result: ReachResult, goal, arrival_time: float, *, name: str = "ve
         t, xy, heading, speeds = best
         if grid.has_land and len(xy) > 1:
             wet = coast.clear(xy[:-1], xy[1:])
-            if not wet.all():  # (a start front's rays blended across a headland thinner than them)
+            if not wet.all():  # (a route on land is no route, however little of it)
                 k = int(np.argmin(wet))
                 raise BacktrackFailure(
                     "the route's stretch from {0} at {t} crosses the coast: refine the grid",
