@@ -359,9 +359,9 @@ def test_a_start_front_or_formation_failure_is_said_in_lon_lat_and_dates(tmp_pat
     x, y = problem.geo.projection.forward(131.0, 13.0)
     path = tmp_path / "open-sea.yaml"
     path.write_text(yaml.safe_dump(OPEN_SEA), encoding="utf-8")
-    for k, error in enumerate((PlacedError("the start front from {0} at {t} folds", points=[(x, y)], t=1800.0),
-                               FormationInfeasible("at {t} (leader at {0}) no reachable points",
-                                                   points=[(x, y)], t=1800.0))):
+    errors = (PlacedError("the start front from {0} at {t} folds", points=[(x, y)], t=1800.0),
+              FormationInfeasible("at {t} (leader at {0}) no reachable points", points=[(x, y)], t=1800.0))
+    for k, error in enumerate(errors):
         def failing(problem, report, error=error):
             raise error
 

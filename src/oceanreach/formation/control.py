@@ -585,7 +585,10 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
 
         segs = {}  # (follower, candidate) -> its backtracked segment
 
-        def segment_of(k, z, fronts=fronts, segs=segs, tracks=tracks):
+        # a segment's end must leave the vehicle a way off the coast up to the next time
+        horizon = min(float(T[k_opt + 1]), t_span) if k_opt + 1 < len(T) else None
+
+        def segment_of(k, z, fronts=fronts, segs=segs, tracks=tracks, t_next=t_next, horizon=horizon):
             # the search returns the candidates' points (their tracks' last positions)
             ends = fronts[k].points if tracks is None else tracks[k][:, -1]
             i = int(np.flatnonzero((ends == z).all(axis=1))[0])
@@ -594,8 +597,8 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
                     seg = fronts[k].segment(i, z, name=f"follower-{k + 1}")
                 except BacktrackFailure:  # no segment to it the follower can fly
                     seg = None
-                if seg is not None and k_opt + 1 < len(T) and not _free(
-                        flow, grid, seg.xy[-1], t_next, min(float(T[k_opt + 1]), t_span), speeds[k + 1]):
+                if seg is not None and horizon is not None and not _free(
+                        flow, grid, seg.xy[-1], t_next, horizon, speeds[k + 1]):
                     seg = None  # a trap: from there, the current puts it ashore
                 segs[(k, i)] = seg
             return i, segs[(k, i)]
