@@ -645,17 +645,10 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
                            "d_min": d_min, "d_max": d_max,
                            "candidates": list(res.candidates)})
             if land:
-                # the followers' flights too (the rays: points each reaches at t_next, where
-                # the level set's points are ones the vehicle reaches only later), and the
-                # search again (the fronts' own points keep their indices)
-                for k in range(len(fronts)):
-                    more = _Front.flights(flow, grid, tuple(where[k]), t_prev, t_next,
-                                          float(speeds[k + 1]), settings, obstacles)
-                    n_old = len(fronts[k].points)
-                    fronts[k] = _Fronts([*(f for f in fronts[k].fronts if len(f.points)), more])
-                    if tracks is not None:
-                        tracks[k] = np.concatenate(
-                            [tracks[k][:n_old], np.full((len(more.points), sub.size, 2), np.nan)])
+                # the followers' flights too, and the search again
+                _add_flights(fronts, tracks, sub.size, [
+                    _Front.flights(flow, grid, tuple(where[k]), t_prev, t_next, float(speeds[k + 1]),
+                                   settings, obstacles) for k in range(len(fronts))])
                 res = run(lo, hi)
                 events[-1]["flights"] = res.points is not None
             if regroup and res.points is None:
@@ -712,18 +705,9 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
             if res.points is None:
                 got = _least_relaxation(run, d_min, d_max)
                 if got is None:
-                    # a follower none of whose candidates the search tried has a segment it can
-                    # fly: its candidates one by one, nearest the leader first, until one has
-                    # (then the search can use it)
                     if tracks is not None:
                         ensure(L_track[-1], np.inf)
-                    for k in range(len(fronts)):
-                        if not any(seg is not None for (q, _), seg in segs.items() if q == k):
-                            ends = fronts[k].points if tracks is None else tracks[k][:, -1]
-                            near = np.hypot(ends[:, 0] - L[0], ends[:, 1] - L[1])
-                            for i in np.argsort(np.where(np.isfinite(near), near, np.inf), kind="stable"):
-                                if not np.isfinite(near[i]) or segment_of(k, ends[i])[1] is not None:
-                                    break
+                    _try_each(fronts, tracks, segs, segment_of, L)
                     got = _least_relaxation(run, d_min, d_max)
                 if got is None:
                     raise FormationInfeasible(
@@ -792,6 +776,32 @@ def plan_formation(flow, grid, *, leader_start, leader_goal, followers, speed, t
     return FormationResult(leader=leader, followers=routes, optimisations=optimisations, score=score,
                            t=ts, gamma=gamma, sides=sides, events=events,
                            wall_s=_time.perf_counter() - wall0)
+
+
+def _add_flights(fronts: list, tracks, sub_times: int, flights: list) -> None:
+    """Each follower's flights (:meth:`_Front.flights`: points it reaches at the interval's end,
+    where the level set's points are ones it reaches only later) added to its fronts' candidates,
+    in place; the fronts' own points keep their indices (and their tracks, when ``tracks``)."""
+    for k, more in enumerate(flights):
+        n_old = len(fronts[k].points)
+        fronts[k] = _Fronts([*(f for f in fronts[k].fronts if len(f.points)), more])
+        if tracks is not None:
+            tracks[k] = np.concatenate([tracks[k][:n_old],
+                                        np.full((len(more.points), sub_times, 2), np.nan)])
+
+
+def _try_each(fronts: list, tracks, segs: dict, segment_of, L) -> None:
+    """For each follower none of whose candidates the search tried has a segment it can fly:
+    its candidates one by one, nearest the leader's point ``L`` first, until one has (the search
+    then keeps to the candidates whose segments are known, and can use it)."""
+    for k in range(len(fronts)):
+        if any(seg is not None for (q, _), seg in segs.items() if q == k):
+            continue
+        ends = fronts[k].points if tracks is None else tracks[k][:, -1]
+        near = np.hypot(ends[:, 0] - L[0], ends[:, 1] - L[1])
+        for i in np.argsort(np.where(np.isfinite(near), near, np.inf), kind="stable"):
+            if not np.isfinite(near[i]) or segment_of(k, ends[i])[1] is not None:
+                break
 
 
 def _free(flow, grid, y, t0: float, t1: float, speed: float, rays: int = 64) -> bool:
