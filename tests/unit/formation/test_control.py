@@ -168,7 +168,7 @@ def test_every_formation_route_is_flown_at_its_speed_through_a_narrow_passage(u,
     """The passage of the test above, in still water and in a current across it (0.7 F),
     regrouping and relaxing: every route's times go forward, each segment ends where and when
     the next begins, and flown at its speed through the current every stretch of a cell needs
-    at most F through the water (measured: 1 + 3.4e-14). Across the current the level set's
+    at most F through the water (measured: 1 + 6.3e-14). Across the current the level set's
     front runs ahead of the vehicle along the channel's walls: 7 segments reach their points
     0.4–6.7 % of the interval later than the front did, and end where the vehicle is at the
     interval's end (they once arrived after the next segment had started)."""
