@@ -12,8 +12,8 @@ from pyproj import Geod
 from shapely.geometry import shape
 
 from oceanreach.cli.main import main
-from oceanreach.geo import testing
 from oceanreach.scenarios import build, validate
+from support import current_files as testing
 from support.cf import cf_verdict
 
 OPEN_SEA = {

@@ -1,7 +1,7 @@
 """open_currents and regrid on generated Copernicus-Marine-, HYCOM- and CF-like files.
 
 The files hold ``u = U(t, lat, lon) p(z)`` with U linear and p constant on each layer
-(oceanreach.geo.testing), so every depth mean below is derived by hand from the layer edges.
+(tests/support/current_files.py), so every depth mean below is derived by hand from the layer edges.
 """
 
 import importlib.util
@@ -14,8 +14,8 @@ import xarray as xr
 
 from oceanreach.errors import InvalidInput
 from oceanreach.flows.gridded import GriddedFlow
-from oceanreach.geo import testing
 from oceanreach.geo.currents import MAX_SPEED, open_currents, regrid
+from support import current_files as testing
 
 P_U = np.array(testing.PROFILE_U)
 P_V = np.array(testing.PROFILE_V)

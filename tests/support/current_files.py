@@ -1,4 +1,4 @@
-"""Small generated ocean-current files in the layouts users bring, for tests and examples.
+"""Small generated ocean-current files in the layouts users bring, for the tests.
 
 Each writer evaluates an :class:`Analytic` field on its grid and writes a NetCDF file of at most a few
 hundred kB::
@@ -23,7 +23,13 @@ import numpy as np
 import xarray as xr
 
 from oceanreach.files import atomic_path
-from oceanreach.geo.currents import _wrap
+
+
+def _wrap(lon):
+    # longitudes in [-180, 180), those already there kept bit for bit (the files' own convention,
+    # written here independently of the reader under test)
+    lon = np.asarray(lon, dtype=float)
+    return np.where((lon >= -180.0) & (lon < 180.0), lon, (lon + 180.0) % 360.0 - 180.0)
 
 __all__ = [
     "CF",
