@@ -24,13 +24,11 @@ import numba as nb
 import numpy as np
 
 from oceanreach.levelset import kernels as K
+from oceanreach.obstacles.shapes import ELLIPSE  # the shapes' kernel code of an ellipse
 
 __all__ = ["ObstacleCells", "advect_cells", "freeze_cells"]
 
 _jit = nb.njit(cache=True, fastmath=K.FASTMATH, nogil=True)
-
-ELLIPSE = 0
-POLYGON = 1
 
 
 @_jit
