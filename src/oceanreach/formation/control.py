@@ -289,14 +289,8 @@ class _Front:
         within the obstacles' margin, are no candidates."""
         self = cls.__new__(cls)
         self.t0, self.t1, self.exact = t0, t1, True
-        h = min(grid.dx, grid.dy)
-        vmax = flow.max_speed(t0, t1)
-        vmax = 0.0 if vmax is None else float(vmax)
-        # steps of at most half a cell (the coast is checked on each step)
-        n = max(24, int(np.ceil((speed + vmax) * (t1 - t0) / (0.5 * h))))
-        times, xs, ps = _rays(flow, y, t0, t1 - t0, speed, RAYS, n, 1e-3 * h, grid)
-        self.disc = StartFront(start=tuple(map(float, y)), t0=t0, tau=t1 - t0, speed=speed,
-                               times=times, xs=xs, ps=ps)
+        self.disc = _fan(flow, grid, y, t0, t1, speed, RAYS)
+        times, xs = self.disc.times, self.disc.xs
         keep = ~self.disc.stopped & ~grid.dry(xs[-1, :, 0], xs[-1, :, 1])
         margin = settings.obstacle_margin * max(grid.dx, grid.dy)
         for ob in obstacles:
@@ -804,21 +798,29 @@ def _try_each(fronts: list, tracks, segs: dict, segment_of, L) -> None:
                 break
 
 
+def _fan(flow, grid, y, t0: float, t1: float, speed: float, rays: int) -> StartFront:
+    """The characteristics from ``y`` over ``[t0, t1]`` at ``speed`` for ``rays`` initial
+    headings, in steps of at most half a cell (the coast is checked on each step)."""
+    h = min(grid.dx, grid.dy)
+    vmax = flow.max_speed(t0, t1)
+    vmax = 0.0 if vmax is None else float(vmax)
+    n = max(24, int(np.ceil((speed + vmax) * (t1 - t0) / (0.5 * h))))
+    start = tuple(map(float, y))
+    times, xs, ps = _rays(flow, start, t0, t1 - t0, float(speed), rays, n, 1e-3 * h, grid)
+    return StartFront(start=start, t0=t0, tau=t1 - t0, speed=speed, times=times, xs=xs, ps=ps)
+
+
 def _free(flow, grid, y, t0: float, t1: float, speed: float, rays: int = 64) -> bool:
     """Whether a vehicle at ``y`` at ``t0`` has a flight at its speed (a ray, one of ``rays``
     initial headings) that keeps off the coast until ``t1``: a point a current faster than the
     vehicle sets on a coast is no place for it to be (from there, every way leads ashore)."""
     if grid.land is None or not t1 > t0:
         return True
-    h = min(grid.dx, grid.dy)
-    vmax = flow.max_speed(t0, t1)
-    vmax = 0.0 if vmax is None else float(vmax)
-    n = max(24, int(np.ceil((speed + vmax) * (t1 - t0) / (0.5 * h))))
     try:
-        _, xs, _ = _rays(flow, tuple(map(float, y)), t0, t1 - t0, float(speed), rays, n, 1e-3 * h, grid)
+        fan = _fan(flow, grid, y, t0, t1, speed, rays)
     except FlowError:  # (rays that leave the currents: not a coast that stops them)
         return True
-    return not bool(np.all(xs[-1] == xs[-2], axis=1).all())
+    return not bool(fan.stopped.all())
 
 
 def _least_relaxation(run, d_min: float, d_max: float):
